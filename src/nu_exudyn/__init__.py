@@ -1,0 +1,16 @@
+"""nu_exudyn: tyre non-uniformities on Exudyn.
+
+The front door: rig scripts and the CLI use only these names.
+"""
+from .errors import InputError
+from .params import TyreParams, load_tyre, tyre_names
+from .models.nonuniformity import Harmonic, RunoutProfile, Nonuniformity
+from .models.contact import ContactLaw
+from .rigs.fixed_axle import FixedAxleRig, SolverSettings, steady_rolling, axle_excitation
+from .studies import Study, STUDIES, get_study, run_study
+
+__version__ = "0.1.0"
+
+__all__ = ["InputError", "TyreParams", "load_tyre", "tyre_names", "Harmonic", "RunoutProfile",
+           "Nonuniformity", "ContactLaw", "FixedAxleRig", "SolverSettings", "steady_rolling",
+           "axle_excitation", "Study", "STUDIES", "get_study", "run_study", "__version__"]

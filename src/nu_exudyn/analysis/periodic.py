@@ -1,0 +1,63 @@
+"""Analysis over whole revolutions (order domain) and whole excitation periods (time domain)."""
+import math
+
+import numpy as np
+
+SAMPLES_PER_REV = 720
+
+
+def revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int = 2, n_per_rev: int = SAMPLES_PER_REV) -> np.ndarray:
+    """The last ``n_rev`` whole revolutions of x, resampled on a uniform angle grid: shape (n_rev, n_per_rev).
+
+    Revolutions are counted back from the last recorded angle, so every row covers exactly 2 pi of phi.
+    """
+    phi = np.asarray(phi, float)
+    end = phi[-1]
+    start = end - 2 * math.pi * n_rev
+    if phi[0] > start + 1e-12:
+        raise ValueError(f"record covers {(end - phi[0]) / (2 * math.pi):.2f} revolutions, need {n_rev}")
+    grid = start + np.arange(n_rev * n_per_rev) * (2 * math.pi / n_per_rev)
+    return np.interp(grid, phi, np.asarray(x, float)).reshape(n_rev, n_per_rev)
+
+
+def peak_to_peak(rev: np.ndarray) -> float:
+    """Peak-to-peak of the last revolution."""
+    return float(np.ptp(rev[-1]))
+
+
+def harmonics(rev: np.ndarray, orders=(1, 2, 3, 4)) -> dict:
+    """Amplitude [unit of x] and phase [rad] of order n over the last revolution.
+
+    Convention: x = mean + sum_n amp_n sin(n phi_rel + phase_n), phi_rel the angle from the row start.
+    """
+    row = rev[-1]
+    spec = np.fft.rfft(row) / len(row)
+    out = {}
+    for n in orders:
+        c = spec[n]
+        out[n] = (float(2 * abs(c)), float(np.angle(c) + math.pi / 2))
+    return out
+
+
+def periodicity_error(rev: np.ndarray, floor: float) -> float:
+    """max |last revolution - the one before| relative to max(peak-to-peak, floor)."""
+    diff = np.max(np.abs(rev[-1] - rev[-2]))
+    return float(diff / max(np.ptp(rev[-1]), floor))
+
+
+def sine_fit(t: np.ndarray, x: np.ndarray, omega: float, n_periods: int) -> complex:
+    """Complex amplitude X of x ~ Im(X e^{i omega t}) over the last ``n_periods`` whole periods.
+
+    x is resampled uniformly (64 points a period) and projected; the mean is removed.
+    """
+    T = 2 * math.pi / omega
+    t_end = t[-1]
+    n = 64 * n_periods
+    grid = t_end - n_periods * T + np.arange(n) * (T / 64)
+    if grid[0] < t[0] - 1e-12:
+        raise ValueError("record shorter than the requested periods")
+    xs = np.interp(grid, t, x)
+    xs = xs - xs.mean()
+    # Im(X e^{iwt}) = Re(X) sin(wt) + Im(X) cos(wt)
+    s, c = np.sin(omega * grid), np.cos(omega * grid)
+    return complex(2 * np.mean(xs * s), 2 * np.mean(xs * c))

@@ -1,0 +1,123 @@
+"""The non-uniform transient single-point tyre law (thesis eqs. 4.1-4.12, 4.19) — the one copy.
+
+Everything that needs tyre forces calls this: the Exudyn user functions, the post-processing of
+recorded states, the linearisation (finite differences of :func:`contact_core`) and, later, fitting.
+
+Conventions (thesis section 4.1):
+    rf  = rf0 + rc(phi)                         free radius with runout (4.1)
+    rho = rf - r                                radial deflection, r = loaded radius (axle height) (4.2)
+    Fz  = (CFz0 + CFza sin(phi + theta)) rho    radial force, 0 when rho <= 0 (4.3, 4.12)
+    re  = re(rho) + rc(phi)                     effective rolling radius; linear: re0 - eta (rho - rho0) (4.19)
+    VSx = V - Omega re                          slip velocity (4.4)
+    du/dt = -VSx - |V| u / sigma_kappa          longitudinal deflection (4.5)
+    Fx  = CFkappa u / sigma_kappa = CFx u       longitudinal force (4.6)
+    My  = -r Fx - Fz drc/dphi                   moment on the wheel, Iw dOmega/dt = My (4.11)
+The moment arm drc/dphi is the horizontal shift of the lowest point of the free tread circle; for the
+first harmonic it is the thesis's rc cos(phi), and it generalises that term to any profile.
+Fx and Fz are the forces of the road on the tyre, which the massless single-point tyre passes to the rim.
+"""
+from dataclasses import dataclass
+import bisect
+import math
+
+import numpy as np
+
+from ..params.tyre import TyreParams
+from .nonuniformity import Nonuniformity, RunoutEvaluator
+
+
+@dataclass(frozen=True)
+class ContactConstants:
+    """The numbers the core law needs, taken once from a TyreParams."""
+
+    CFz0: float
+    CFx: float
+    sigma: float
+    rf0: float
+    rho0: float
+    re0: float | None
+    eta: float | None
+    re_rho: tuple | None
+    re_re: tuple | None
+
+    @staticmethod
+    def of(tyre: TyreParams) -> "ContactConstants":
+        return ContactConstants(CFz0=tyre.CFz_N_per_m, CFx=tyre.CFx_N_per_m, sigma=tyre.sigma_kappa_m,
+                                rf0=tyre.rf0_m, rho0=tyre.rho0_m,
+                                re0=tyre.re0_m, eta=tyre.eta,
+                                re_rho=tyre.re_table_rho_m, re_re=tyre.re_table_re_m)
+
+
+def effective_radius_uniform(c: ContactConstants, rho: float) -> float:
+    """re of the uniform tyre at deflection rho: the lookup table if the set has one, else eq. 4.19."""
+    if c.re_rho is not None:
+        xs, ys = c.re_rho, c.re_re
+        i = min(max(bisect.bisect_right(xs, rho) - 1, 0), len(xs) - 2)
+        return ys[i] + (ys[i + 1] - ys[i]) * (rho - xs[i]) / (xs[i + 1] - xs[i])
+    return c.re0 - c.eta * (rho - c.rho0)
+
+
+def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float,
+                 Omega: float, V: float, r: float, u: float):
+    """Forces and state derivative for given runout value rc, slope drc/dphi and radial stiffness cfz.
+
+    Returns (Fx [N], Fz [N], du/dt [m/s], My [N m]).
+    """
+    rho = c.rf0 + rc - r
+    if rho <= 0.0:
+        # off the road: no force, the tread deflection relaxes freely
+        return 0.0, 0.0, -abs(V) * u / c.sigma, 0.0
+    Fz = cfz * rho
+    re = effective_radius_uniform(c, rho) + rc
+    vsx = V - Omega * re
+    dudt = -vsx - abs(V) * u / c.sigma
+    Fx = c.CFx * u
+    My = -r * Fx - Fz * drc
+    return Fx, Fz, dudt, My
+
+
+class ContactLaw:
+    """The law for one tyre set and one non-uniformity: ``law(phi, Omega, V, r, u)``.
+
+    Pure: calling it changes nothing. Scalar calls are fast (for Exudyn user functions);
+    :meth:`evaluate` takes arrays (for post-processing recorded states).
+    """
+
+    def __init__(self, tyre: TyreParams, nonuniformity: Nonuniformity | None = None):
+        self.tyre = tyre
+        self.nonuniformity = nonuniformity or Nonuniformity()
+        self.constants = ContactConstants.of(tyre)
+        self._runout = RunoutEvaluator(self.nonuniformity.runout)
+        self._cfza = self.nonuniformity.cfza_N_per_m
+        self._theta = self.nonuniformity.cfza_phase_rad
+
+    def inputs(self, phi: float):
+        """(rc [m], drc/dphi [m], CFz [N/m]) at rotation angle phi."""
+        rc, drc = self._runout(phi)
+        cfz = self.constants.CFz0
+        if self._cfza:
+            cfz += self._cfza * math.sin(phi + self._theta)
+        return rc, drc, cfz
+
+    def __call__(self, phi: float, Omega: float, V: float, r: float, u: float):
+        rc, drc, cfz = self.inputs(phi)
+        return contact_core(self.constants, rc, drc, cfz, Omega, V, r, u)
+
+    def evaluate(self, phi, Omega, V, r, u) -> dict:
+        """Vectorised evaluation; returns arrays Fx_N, Fz_N, dudt_mps, My_Nm."""
+        phi, Omega, V, r, u = np.broadcast_arrays(*(np.asarray(a, float) for a in (phi, Omega, V, r, u)))
+        out = np.array([self(*args) for args in zip(phi.ravel(), Omega.ravel(), V.ravel(),
+                                                     r.ravel(), u.ravel())]).reshape(phi.shape + (4,))
+        return {"Fx_N": out[..., 0], "Fz_N": out[..., 1], "dudt_mps": out[..., 2], "My_Nm": out[..., 3]}
+
+    @property
+    def re0_m(self) -> float:
+        """Effective rolling radius of the uniform tyre at the nominal deflection rho0."""
+        return effective_radius_uniform(self.constants, self.constants.rho0)
+
+    @property
+    def eta_local(self) -> float:
+        """-dre/drho at rho0 of the uniform tyre (equals eta for the linear law, the slope for a table)."""
+        h = 1e-6
+        c = self.constants
+        return -(effective_radius_uniform(c, c.rho0 + h) - effective_radius_uniform(c, c.rho0 - h)) / (2 * h)

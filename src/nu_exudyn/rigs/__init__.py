@@ -1,0 +1,1 @@
+"""Rigs: Exudyn models of test set-ups. A rig returns a Result; it never plots."""
