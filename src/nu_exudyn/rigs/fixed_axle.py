@@ -93,8 +93,6 @@ class FixedAxleRig:
         ti.verboseMode = 0
         ss.solution.file.write = False
         ss.solution.sensors.writePeriod = 0.0
-        ss.displayComputationTime = False
-        ss.displayStatistics = False
         ok = mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.DOPRI5)
         if not ok:
             raise RuntimeError(f"Exudyn DOPRI5 failed at V = {V:.3f} m/s")

@@ -1,0 +1,38 @@
+"""Order-domain analysis on signals built in the test."""
+import math
+
+import numpy as np
+import pytest
+
+from nu_exudyn.analysis import revolutions, peak_to_peak, harmonics, periodicity_error, sine_fit
+
+
+def test_revolutions_harmonics_and_pp():
+    phi = np.linspace(0, 6 * math.pi, 5001) + 0.3
+    x = 10 + 3 * np.sin(phi + 0.2) + 0.5 * np.sin(2 * phi - 1.0)
+    rev = revolutions(phi, x, 2)
+    h = harmonics(rev, (1, 2))
+    assert h[1][0] == pytest.approx(3, rel=1e-4)
+    assert h[2][0] == pytest.approx(0.5, rel=1e-3)
+    assert periodicity_error(rev, 1.0) < 1e-4
+    grid = np.linspace(0, 2 * math.pi, 100001)
+    assert peak_to_peak(rev) == pytest.approx(np.ptp(3 * np.sin(grid + 0.2) + 0.5 * np.sin(2 * grid - 1.0)), rel=1e-3)
+
+
+def test_periodicity_error_sees_a_decaying_transient():
+    phi = np.linspace(0, 4 * math.pi, 4001)
+    x = np.sin(phi) * (1 + np.exp(-phi / 3))
+    assert periodicity_error(revolutions(phi, x, 2), 0.1) > 0.05
+
+
+def test_too_short_record_raises():
+    with pytest.raises(ValueError):
+        revolutions(np.linspace(0, 3, 100), np.zeros(100), 2)
+
+
+def test_sine_fit():
+    t = np.linspace(0, 1, 20001)
+    w = 2 * math.pi * 13
+    X = sine_fit(t, 2 + 4 * np.sin(w * t + 0.7), w, 5)
+    assert abs(X) == pytest.approx(4, rel=1e-4)
+    assert np.angle(X) == pytest.approx(0.7, abs=1e-3)

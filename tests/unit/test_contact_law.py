@@ -1,0 +1,74 @@
+"""The contact law against the thesis equations written out by hand (no Exudyn)."""
+import math
+
+import numpy as np
+import pytest
+
+from nu_exudyn import ContactLaw, Nonuniformity, RunoutProfile, Harmonic, load_tyre
+
+
+def test_nominal_free_rolling_is_an_equilibrium(bias_ply):
+    law = ContactLaw(bias_ply)
+    V = 20.0
+    Fx, Fz, dudt, My = law(0.3, V / bias_ply.re0_m, V, bias_ply.axle_height_m, 0.0)
+    assert Fz == pytest.approx(bias_ply.Fz0_N)
+    assert Fx == 0.0 and abs(dudt) < 1e-12 and abs(My) < 1e-9
+
+
+def test_runout_forces_follow_eqs_41_to_411(bias_ply):
+    rc = 2.5e-3
+    law = ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(rc))
+    phi, Om, V, r, u = 0.7, 60.0, 19.0, bias_ply.axle_height_m, 3e-5
+    Fx, Fz, dudt, My = law(phi, Om, V, r, u)
+    rho = bias_ply.rf0_m + rc * math.sin(phi) - r
+    re = bias_ply.re0_m + rc * math.sin(phi) - bias_ply.eta * (rho - bias_ply.rho0_m)
+    sigma = bias_ply.CFkappa_N / bias_ply.CFx_N_per_m
+    assert Fz == pytest.approx(bias_ply.CFz_N_per_m * rho)
+    assert dudt == pytest.approx(-(V - Om * re) - V / sigma * u)
+    assert Fx == pytest.approx(bias_ply.CFkappa_N * u / sigma)
+    assert My == pytest.approx(-r * Fx - Fz * rc * math.cos(phi))
+
+
+def test_stiffness_variation_eq412(bias_ply):
+    law = ContactLaw(bias_ply, Nonuniformity.stiffness_variation(30082.0, 0.5))
+    phi = 1.1
+    _, Fz, _, _ = law(phi, 50.0, 16.0, bias_ply.axle_height_m, 0.0)
+    assert Fz == pytest.approx((bias_ply.CFz_N_per_m + 30082.0 * math.sin(phi + 0.5)) * bias_ply.rho0_m)
+
+
+def test_no_force_off_the_road(bias_ply):
+    law = ContactLaw(bias_ply)
+    Fx, Fz, dudt, My = law(0.0, 50.0, 16.0, bias_ply.rf0_m + 1e-3, 1e-4)
+    assert (Fx, Fz, My) == (0.0, 0.0, 0.0)
+    assert dudt < 0   # the tread deflection relaxes
+
+
+def test_sampled_profile_equals_its_harmonics(bias_ply):
+    ang = np.linspace(0, 2 * np.pi, 360, endpoint=False)
+    rc = 1e-3 * np.sin(ang) + 0.3e-3 * np.sin(3 * ang + 0.4)
+    sampled = ContactLaw(bias_ply, Nonuniformity(runout=RunoutProfile(samples_angle_rad=tuple(ang),
+                                                                      samples_rc_m=tuple(rc))))
+    series = ContactLaw(bias_ply, Nonuniformity(runout=RunoutProfile(
+        harmonics=(Harmonic(1, 1e-3), Harmonic(3, 0.3e-3, 0.4)))))
+    for phi in (0.1, 1.3, 4.0):
+        a = sampled(phi, 50.0, 16.0, bias_ply.axle_height_m, 0.0)
+        b = series(phi, 50.0, 16.0, bias_ply.axle_height_m, 0.0)
+        assert a[1] == pytest.approx(b[1], rel=1e-5)
+        assert a[3] == pytest.approx(b[3], rel=2e-3, abs=1e-3)
+
+
+def test_lookup_table_rolling_radius():
+    t = load_tyre("radial_vehicle")
+    law = ContactLaw(t)
+    # the table's own value at its nominal node, read here from the file's arrays
+    i = t.re_table_rho_m.index(0.02)
+    assert law.re0_m == pytest.approx(t.re_table_re_m[i])
+    assert 0.3 < law.eta_local < 0.5    # stand-in built for eta = 0.4 at the nominal deflection
+
+
+def test_vectorised_evaluation_matches_scalar(bias_ply):
+    law = ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(1e-3))
+    phi = np.array([0.1, 2.0, 5.0])
+    out = law.evaluate(phi, 50.0, 16.0, bias_ply.axle_height_m, 1e-5)
+    for k, p in enumerate(phi):
+        assert out["Fz_N"][k] == law(p, 50.0, 16.0, bias_ply.axle_height_m, 1e-5)[1]
