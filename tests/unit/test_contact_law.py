@@ -72,3 +72,29 @@ def test_vectorised_evaluation_matches_scalar(bias_ply):
     out = law.evaluate(phi, 50.0, 16.0, bias_ply.axle_height_m, 1e-5)
     for k, p in enumerate(phi):
         assert out["Fz_N"][k] == law(p, 50.0, 16.0, bias_ply.axle_height_m, 1e-5)[1]
+
+
+def test_effective_radius_variation_moves_slip_not_load(bias_ply):
+    law = ContactLaw(bias_ply, Nonuniformity.effective_radius_variation(0.2e-3, 0.3))
+    phi, Om, V = 0.9, 50.0, 50.0 * bias_ply.re0_m
+    Fx, Fz, dudt, My = law(phi, Om, V, bias_ply.axle_height_m, 0.0)
+    assert Fz == pytest.approx(bias_ply.Fz0_N)
+    assert dudt == pytest.approx(Om * 0.2e-3 * math.sin(phi + 0.3))
+
+
+def test_unbalance_force_is_centrifugal():
+    n = Nonuniformity.mass_unbalance(0.01, 0.4)
+    for phi in (0.4, 0.4 + math.pi / 2):
+        fx, fz = n.unbalance_force(phi, 80.0)
+        assert math.hypot(fx, fz) == pytest.approx(0.01 * 80.0 ** 2)
+    fx, fz = n.unbalance_force(0.4, 80.0)       # mass at the contact: pulls the centre down
+    assert fz == pytest.approx(-0.01 * 80.0 ** 2) and abs(fx) < 1e-12
+
+
+def test_nonuniformities_add():
+    n = (Nonuniformity.first_harmonic_runout(1e-3) + Nonuniformity.stiffness_variation(1e4, 1.0)
+         + Nonuniformity.mass_unbalance(0.02, 0.5))
+    assert n.cfza_N_per_m == 1e4 and n.cfza_phase_rad == 1.0 and n.unbalance_kgm == 0.02
+    assert n.runout.series()[0].amplitude_m == 1e-3
+    with pytest.raises(Exception):
+        n + Nonuniformity.stiffness_variation(1.0)

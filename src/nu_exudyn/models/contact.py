@@ -7,7 +7,8 @@ Conventions (thesis section 4.1):
     rf  = rf0 + rc(phi)                         free radius with runout (4.1)
     rho = rf - r                                radial deflection, r = loaded radius (axle height) (4.2)
     Fz  = (CFz0 + CFza sin(phi + theta)) rho    radial force, 0 when rho <= 0 (4.3, 4.12)
-    re  = re(rho) + rc(phi)                     effective rolling radius; linear: re0 - eta (rho - rho0) (4.19)
+    re  = re(rho) + rc(phi) + dre(phi)          effective rolling radius; linear re(rho) = re0 - eta (rho - rho0)
+                                                (4.19); dre an optional variation not tied to runout
     VSx = V - Omega re                          slip velocity (4.4)
     du/dt = -VSx - |V| u / sigma_kappa          longitudinal deflection (4.5)
     Fx  = CFkappa u / sigma_kappa = CFx u       longitudinal force (4.6)
@@ -15,6 +16,8 @@ Conventions (thesis section 4.1):
 The moment arm drc/dphi is the horizontal shift of the lowest point of the free tread circle; for the
 first harmonic it is the thesis's rc cos(phi), and it generalises that term to any profile.
 Fx and Fz are the forces of the road on the tyre, which the massless single-point tyre passes to the rim.
+A mass unbalance is not a contact force: the rigs add ``Nonuniformity.unbalance_force`` to the body
+that carries it (the rim for the single-point tyre, the ring for the rigid ring).
 """
 from dataclasses import dataclass
 import bisect
@@ -57,9 +60,10 @@ def effective_radius_uniform(c: ContactConstants, rho: float) -> float:
     return c.re0 - c.eta * (rho - c.rho0)
 
 
-def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float,
+def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float, dre: float,
                  Omega: float, V: float, r: float, u: float):
-    """Forces and state derivative for given runout value rc, slope drc/dphi and radial stiffness cfz.
+    """Forces and state derivative for given runout value rc, slope drc/dphi, radial stiffness cfz and
+    effective-radius variation dre.
 
     Returns (Fx [N], Fz [N], du/dt [m/s], My [N m]).
     """
@@ -68,7 +72,7 @@ def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float,
         # off the road: no force, the tread deflection relaxes freely
         return 0.0, 0.0, -abs(V) * u / c.sigma, 0.0
     Fz = cfz * rho
-    re = effective_radius_uniform(c, rho) + rc
+    re = effective_radius_uniform(c, rho) + rc + dre
     vsx = V - Omega * re
     dudt = -vsx - abs(V) * u / c.sigma
     Fx = c.CFx * u
@@ -88,20 +92,22 @@ class ContactLaw:
         self.nonuniformity = nonuniformity or Nonuniformity()
         self.constants = ContactConstants.of(tyre)
         self._runout = RunoutEvaluator(self.nonuniformity.runout)
-        self._cfza = self.nonuniformity.cfza_N_per_m
-        self._theta = self.nonuniformity.cfza_phase_rad
+        n = self.nonuniformity
+        self._cfza, self._theta = n.cfza_N_per_m, n.cfza_phase_rad
+        self._re_var, self._re_phase = n.re_var_m, n.re_var_phase_rad
 
     def inputs(self, phi: float):
-        """(rc [m], drc/dphi [m], CFz [N/m]) at rotation angle phi."""
+        """(rc [m], drc/dphi [m], CFz [N/m], dre [m]) at rotation angle phi."""
         rc, drc = self._runout(phi)
         cfz = self.constants.CFz0
         if self._cfza:
             cfz += self._cfza * math.sin(phi + self._theta)
-        return rc, drc, cfz
+        dre = self._re_var * math.sin(phi + self._re_phase) if self._re_var else 0.0
+        return rc, drc, cfz, dre
 
     def __call__(self, phi: float, Omega: float, V: float, r: float, u: float):
-        rc, drc, cfz = self.inputs(phi)
-        return contact_core(self.constants, rc, drc, cfz, Omega, V, r, u)
+        rc, drc, cfz, dre = self.inputs(phi)
+        return contact_core(self.constants, rc, drc, cfz, dre, Omega, V, r, u)
 
     def evaluate(self, phi, Omega, V, r, u) -> dict:
         """Vectorised evaluation; returns arrays Fx_N, Fz_N, dudt_mps, My_Nm."""

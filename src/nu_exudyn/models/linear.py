@@ -4,8 +4,9 @@ Two views of the same linearisation:
 * the thesis's closed forms (eqs. 4.26-4.29) in the tyre parameters, and
 * a state-space model ``LinearFixedAxle`` obtained by finite differences of the contact law itself,
   which is what the rest of the package uses (so the linear model cannot drift from the law).
-State x = [Omega~, u]; inputs w = [z, rc, drc/dphi] with z the axle-height variation that increases
-the deflection (eq. 4.15: r = r_nom - z).
+State x = [Omega~, u]; inputs w = [z, rc, drc/dphi, CFz~, dre] with z the axle-height variation that
+increases the deflection (eq. 4.15: r = r_nom - z), CFz~ the radial-stiffness variation and dre the
+effective-radius variation not tied to runout.
 """
 from dataclasses import dataclass
 import math
@@ -90,29 +91,42 @@ def linearise_fixed_axle(law: ContactLaw, V: float, Iw: float, r_nom: float | No
 
     def f(x, w):
         Om, u = x
-        z, rc, drc = w
-        Fx, Fz, dudt, My = contact_core(c, rc, drc, cfz0, Om, V, r_nom - z, u)
+        z, rc, drc, dcfz, dre = w
+        Fx, Fz, dudt, My = contact_core(c, rc, drc, cfz0 + dcfz, dre, Om, V, r_nom - z, u)
         return np.array([My / Iw, dudt]), np.array([Fx, Fz])
 
     x0 = np.array([Om0, 0.0])
-    w0 = np.zeros(3)
+    w0 = np.zeros(N_INPUTS)
     hx = np.array([1e-6 * max(Om0, 1.0), 1e-9])
-    hw = np.array([1e-9, 1e-9, 1e-9])
-    A = np.zeros((2, 2)); C = np.zeros((2, 2)); B = np.zeros((2, 3)); D = np.zeros((2, 3))
+    hw = np.array([1e-9, 1e-9, 1e-9, 1.0, 1e-9])
+    A = np.zeros((2, 2)); C = np.zeros((2, 2)); B = np.zeros((2, N_INPUTS)); D = np.zeros((2, N_INPUTS))
     for j in range(2):
         e = np.zeros(2); e[j] = hx[j]
         (fp, yp), (fm, ym) = f(x0 + e, w0), f(x0 - e, w0)
         A[:, j] = (fp - fm) / (2 * hx[j]); C[:, j] = (yp - ym) / (2 * hx[j])
-    for j in range(3):
-        e = np.zeros(3); e[j] = hw[j]
+    for j in range(N_INPUTS):
+        e = np.zeros(N_INPUTS); e[j] = hw[j]
         (fp, yp), (fm, ym) = f(x0, w0 + e), f(x0, w0 - e)
         B[:, j] = (fp - fm) / (2 * hw[j]); D[:, j] = (yp - ym) / (2 * hw[j])
     return LinearFixedAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0)
 
 
+N_INPUTS = 5
+
+
 def runout_input(order: int, amplitude: complex = 1.0) -> np.ndarray:
     """Input phasor for a runout harmonic a e^{i n Omega0 t}: rc = a, drc/dphi = i n a."""
-    return np.array([0.0, amplitude, 1j * order * amplitude])
+    return np.array([0.0, amplitude, 1j * order * amplitude, 0.0, 0.0])
 
 
-AXLE_INPUT = np.array([1.0, 0.0, 0.0])
+def stiffness_input(amplitude: complex = 1.0) -> np.ndarray:
+    """Input phasor for a first-harmonic radial-stiffness variation CFza e^{i Omega0 t}."""
+    return np.array([0.0, 0.0, 0.0, amplitude, 0.0])
+
+
+def effective_radius_input(amplitude: complex = 1.0) -> np.ndarray:
+    """Input phasor for a first-harmonic effective-radius variation re_var e^{i Omega0 t}."""
+    return np.array([0.0, 0.0, 0.0, 0.0, amplitude])
+
+
+AXLE_INPUT = np.array([1.0, 0.0, 0.0, 0.0, 0.0])

@@ -76,14 +76,27 @@ def _harmonics_of_samples(angle, rc) -> tuple:
 
 @dataclass(frozen=True)
 class Nonuniformity:
-    """Any combination of radial runout and radial-stiffness variation (eqs. 4.1, 4.12).
+    """Any combination of the non-uniformities the contact law and the rigs know.
 
-    cfza_N_per_m, cfza_phase_rad: CFz = CFz0 + CFza sin(phi + theta), theta relative to the runout.
+    runout:                 free-radius variation rc(phi) (eq. 4.1)
+    cfza_N_per_m, cfza_phase_rad:
+                            CFz = CFz0 + CFza sin(phi + theta), theta relative to the runout (eq. 4.12)
+    re_var_m, re_var_phase_rad:
+                            effective-rolling-radius variation not tied to runout (e.g. tread-thickness
+                            variation, left out by the thesis): re += re_var sin(phi + phase)
+    unbalance_kgm, unbalance_phase_rad:
+                            mass unbalance m*e at material angle alpha (the mass is at the contact when
+                            phi = alpha); its centrifugal force on the wheel centre is
+                            m e Omega^2 (-sin(phi - alpha), -cos(phi - alpha)) in (x forward, z up).
     """
 
     runout: RunoutProfile = field(default_factory=RunoutProfile)
     cfza_N_per_m: float = 0.0
     cfza_phase_rad: float = 0.0
+    re_var_m: float = 0.0
+    re_var_phase_rad: float = 0.0
+    unbalance_kgm: float = 0.0
+    unbalance_phase_rad: float = 0.0
     label: str = ""
 
     @staticmethod
@@ -96,11 +109,34 @@ class Nonuniformity:
         return Nonuniformity(cfza_N_per_m=cfza_N_per_m, cfza_phase_rad=theta_rad,
                              label=f"CFza {cfza_N_per_m:g} N/m")
 
+    @staticmethod
+    def mass_unbalance(unbalance_kgm: float, phase_rad: float = 0.0) -> "Nonuniformity":
+        return Nonuniformity(unbalance_kgm=unbalance_kgm, unbalance_phase_rad=phase_rad,
+                             label=f"unbalance {unbalance_kgm * 1e3:g} g m")
+
+    @staticmethod
+    def effective_radius_variation(re_var_m: float, phase_rad: float = 0.0) -> "Nonuniformity":
+        return Nonuniformity(re_var_m=re_var_m, re_var_phase_rad=phase_rad,
+                             label=f"re variation {re_var_m * 1e3:g} mm")
+
+    def unbalance_force(self, phi, Omega):
+        """Centrifugal force of the unbalance on the wheel centre, (Fx, Fz) [N]; arrays or scalars."""
+        if not self.unbalance_kgm:
+            return 0.0 * phi, 0.0 * phi
+        f = self.unbalance_kgm * Omega * Omega
+        a = phi - self.unbalance_phase_rad
+        return -f * np.sin(a), -f * np.cos(a)
+
     def __add__(self, other: "Nonuniformity") -> "Nonuniformity":
-        if self.cfza_N_per_m and other.cfza_N_per_m:
-            raise InputError("nonuniformity", "cfza_N_per_m", "cannot combine two stiffness variations")
-        cfza, theta = ((self.cfza_N_per_m, self.cfza_phase_rad) if self.cfza_N_per_m
-                       else (other.cfza_N_per_m, other.cfza_phase_rad))
+        def pick(amp, phase):
+            a, b = getattr(self, amp), getattr(other, amp)
+            if a and b:
+                raise InputError("nonuniformity", amp, "cannot add two of this kind; give one with both")
+            src = self if a else other
+            return getattr(src, amp), getattr(src, phase)
+        cfza, theta = pick("cfza_N_per_m", "cfza_phase_rad")
+        re_var, re_phase = pick("re_var_m", "re_var_phase_rad")
+        unb, unb_phase = pick("unbalance_kgm", "unbalance_phase_rad")
         a, b = self.runout, other.runout
         if a.samples_rc_m and b.samples_rc_m:
             raise InputError("nonuniformity", "runout", "cannot combine two sampled profiles")
@@ -108,7 +144,9 @@ class Nonuniformity:
         runout = RunoutProfile(harmonics=a.harmonics + b.harmonics,
                                samples_angle_rad=s.samples_angle_rad, samples_rc_m=s.samples_rc_m)
         label = " + ".join(x for x in (self.label, other.label) if x)
-        return Nonuniformity(runout=runout, cfza_N_per_m=cfza, cfza_phase_rad=theta, label=label)
+        return Nonuniformity(runout=runout, cfza_N_per_m=cfza, cfza_phase_rad=theta, re_var_m=re_var,
+                             re_var_phase_rad=re_phase, unbalance_kgm=unb, unbalance_phase_rad=unb_phase,
+                             label=label)
 
 
 class RunoutEvaluator:

@@ -100,9 +100,11 @@ class FixedAxleRig:
         t, phi, Om, u = data[:, 0], data[:, 1], data[:, 2], data[:, 3]
         r = np.array([axle.r(r_nom, ti_) for ti_ in t])
         forces = law.evaluate(phi, Om, V, r, u)
+        # forces on the rim: the contact forces plus the unbalance's centrifugal force (the axle holds both)
+        ux, uz = law.nonuniformity.unbalance_force(phi, Om)
         return Result(
             channels={"time": t, "phi": phi, "Omega": Om, "u": u, "r": r,
-                      "Fx": forces["Fx_N"], "Fz": forces["Fz_N"], "My": forces["My_Nm"]},
+                      "Fx": forces["Fx_N"] + ux, "Fz": forces["Fz_N"] + uz, "My": forces["My_Nm"]},
             units={"time": "s", "phi": "rad", "Omega": "rad/s", "u": "m", "r": "m",
                    "Fx": "N", "Fz": "N", "My": "N m"},
             meta={"rig": "fixed_axle", "tyre": law.tyre.name, "tyre_hash": law.tyre.content_hash,
@@ -121,12 +123,15 @@ ORDERS = (1, 2, 3, 4)
 
 def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
     """Initial [phi, Omega, u] on the linear periodic solution, so that little transient is left."""
-    from ..models.linear import linearise_fixed_axle, runout_input, AXLE_INPUT
+    from ..models.linear import linearise_fixed_axle, runout_input, effective_radius_input, AXLE_INPUT
     lin = linearise_fixed_axle(law, V, Iw)
     x = np.zeros(2, complex)
-    for h in law.nonuniformity.runout.series():
+    n = law.nonuniformity
+    for h in n.runout.series():
         w = runout_input(h.order, h.amplitude_m * np.exp(1j * h.phase_rad))
         x += lin.state(h.order * lin.Omega0, w)
+    if n.re_var_m:
+        x += lin.state(lin.Omega0, effective_radius_input(n.re_var_m * np.exp(1j * n.re_var_phase_rad)))
     if axle.z0_m:
         x += lin.state(2 * math.pi * axle.freq_hz, AXLE_INPUT * axle.z0_m)
     return lin, [0.0, lin.Omega0 + x[0].imag, x[1].imag]
