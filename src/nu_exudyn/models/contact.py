@@ -42,6 +42,9 @@ class ContactConstants:
     eta: float | None
     re_rho: tuple | None
     re_re: tuple | None
+    # contact deflection -> whole-tyre deflection for the re(rho) law: 1 for the single-point tyre; for the
+    # rigid ring the contact carries only the residual deflection (see models.tyre_body)
+    rho_to_total: float = 1.0
 
     @staticmethod
     def of(tyre: TyreParams) -> "ContactConstants":
@@ -52,7 +55,7 @@ class ContactConstants:
 
 
 def effective_radius_uniform(c: ContactConstants, rho: float) -> float:
-    """re of the uniform tyre at deflection rho: the lookup table if the set has one, else eq. 4.19."""
+    """re of the uniform tyre at whole-tyre deflection rho: the set's lookup table, else eq. 4.19."""
     if c.re_rho is not None:
         xs, ys = c.re_rho, c.re_re
         i = min(max(bisect.bisect_right(xs, rho) - 1, 0), len(xs) - 2)
@@ -72,7 +75,7 @@ def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float, dre: fl
         # off the road: no force, the tread deflection relaxes freely
         return 0.0, 0.0, -abs(V) * u / c.sigma, 0.0
     Fz = cfz * rho
-    re = effective_radius_uniform(c, rho) + rc + dre
+    re = effective_radius_uniform(c, rho * c.rho_to_total) + rc + dre
     vsx = V - Omega * re
     dudt = -vsx - abs(V) * u / c.sigma
     Fx = c.CFx * u
@@ -87,13 +90,16 @@ class ContactLaw:
     :meth:`evaluate` takes arrays (for post-processing recorded states).
     """
 
-    def __init__(self, tyre: TyreParams, nonuniformity: Nonuniformity | None = None):
+    def __init__(self, tyre: TyreParams, nonuniformity: Nonuniformity | None = None,
+                 constants: ContactConstants | None = None, cfza_scale: float = 1.0):
+        """``constants``/``cfza_scale`` override the set's contact stiffnesses (the rigid ring's residual
+        contact, see models.tyre_body); by default the law is the thesis's single-point tyre."""
         self.tyre = tyre
         self.nonuniformity = nonuniformity or Nonuniformity()
-        self.constants = ContactConstants.of(tyre)
+        self.constants = constants or ContactConstants.of(tyre)
         self._runout = RunoutEvaluator(self.nonuniformity.runout)
         n = self.nonuniformity
-        self._cfza, self._theta = n.cfza_N_per_m, n.cfza_phase_rad
+        self._cfza, self._theta = n.cfza_N_per_m * cfza_scale, n.cfza_phase_rad
         self._re_var, self._re_phase = n.re_var_m, n.re_var_phase_rad
 
     def inputs(self, phi: float):

@@ -14,6 +14,20 @@ from ._toml import read_toml, take_number, take_number_list
 
 
 @dataclass(frozen=True)
+class RigidRingParams:
+    """The ``[rigid_ring]`` block: ring body and in-plane sidewall springs/dampers (SI)."""
+
+    ring_mass_kg: float
+    ring_Iyy_kgm2: float
+    sidewall_kx_N_per_m: float
+    sidewall_kz_N_per_m: float
+    sidewall_krot_Nm_per_rad: float
+    sidewall_cx_Ns_per_m: float
+    sidewall_cz_Ns_per_m: float
+    sidewall_crot_Nms_per_rad: float
+
+
+@dataclass(frozen=True)
 class TyreParams:
     """One tyre parameter set. All values SI; see the source file for the table each value cites."""
 
@@ -37,6 +51,7 @@ class TyreParams:
     CFza_N_per_m: float
     rc_m: float
     content_hash: str
+    rigid_ring: RigidRingParams | None = None
 
     @property
     def sigma_kappa_m(self) -> float:
@@ -62,7 +77,8 @@ _POSITIVE = {"Fz0_N", "CFkappa_N", "CFx_N_per_m", "CFz_N_per_m", "rf0_m", "r0_m"
              "Iw_nonuniformity_kgm2", "Iw_axle_height_kgm2"}
 _NON_NEGATIVE = {"Fr0_N", "Ar", "CFza_N_per_m", "rc_m"}
 _OPTIONAL = {"re0_m", "eta", "re_table_rho_m", "re_table_re_m"}
-_META = {"name", "source_file", "description", "content_hash"}
+_META = {"name", "source_file", "description", "content_hash", "rigid_ring"}
+_RING_KEYS = [f.name for f in fields(RigidRingParams)]
 _VALUE_KEYS = {f.name for f in fields(TyreParams)} - _META
 
 
@@ -86,8 +102,8 @@ def load_tyre(name_or_path="bias_ply") -> TyreParams:
     path = resolve_tyre_path(name_or_path)
     raw = read_toml(path)
     for top in raw:
-        if top not in {"description", "source", "values"}:
-            raise InputError(path, top, "unknown top-level key (allowed: description, source, values)")
+        if top not in {"description", "source", "values", "rigid_ring"}:
+            raise InputError(path, top, "unknown top-level key (allowed: description, source, values, rigid_ring)")
     values = raw.get("values")
     if not isinstance(values, dict):
         raise InputError(path, "values", "missing [values] table")
@@ -110,9 +126,34 @@ def load_tyre(name_or_path="bias_ply") -> TyreParams:
     description = raw.get("description", "")
     if not isinstance(description, str):
         raise InputError(path, "description", "expected a string")
+    ring = _load_ring(path, raw.get("rigid_ring"), out)
     digest = hashlib.sha256(path.read_bytes()).hexdigest()[:16]
     return TyreParams(name=path.stem, source_file=str(path), description=description,
-                      content_hash=digest, **out)
+                      content_hash=digest, rigid_ring=ring, **out)
+
+
+def _load_ring(path, block, values):
+    if block is None:
+        return None
+    if not isinstance(block, dict):
+        raise InputError(path, "rigid_ring", "expected a table")
+    for key in block:
+        if key not in _RING_KEYS:
+            raise InputError(path, f"rigid_ring.{key}", "unknown key")
+    ring = {}
+    for key in _RING_KEYS:
+        if key not in block:
+            raise InputError(path, f"rigid_ring.{key}", "missing key")
+        ring[key] = take_number(path, f"rigid_ring.{key}", block[key], positive=True)
+    ring = RigidRingParams(**ring)
+    # the residual contact stiffness must stay positive: sidewalls stiffer than the whole tyre
+    if ring.sidewall_kz_N_per_m <= values["CFz_N_per_m"]:
+        raise InputError(path, "rigid_ring.sidewall_kz_N_per_m", "must exceed CFz_N_per_m (series stiffness)")
+    if ring.sidewall_kx_N_per_m <= values["CFx_N_per_m"]:
+        raise InputError(path, "rigid_ring.sidewall_kx_N_per_m", "must exceed CFx_N_per_m (series stiffness)")
+    if ring.ring_Iyy_kgm2 >= min(values["Iw_nonuniformity_kgm2"], values["Iw_axle_height_kgm2"]):
+        raise InputError(path, "rigid_ring.ring_Iyy_kgm2", "must be smaller than the wheel's Iw")
+    return ring
 
 
 def _check_rolling_radius(path, v):

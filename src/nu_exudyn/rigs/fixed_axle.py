@@ -12,17 +12,13 @@ from dataclasses import dataclass, asdict
 import math
 
 import exudyn as exu
-import exudyn.solver
 from exudyn.itemInterface import NodeGenericODE1, ObjectGenericODE1, SensorNode
 import numpy as np
 
 from ..analysis.periodic import revolutions, peak_to_peak, harmonics, periodicity_error, sine_fit
 from ..models.contact import ContactLaw
 from ..results import Result
-
-# Recording every step into a sensor allocates once per step; Exudyn then prints a "memory allocations"
-# hint on long runs. We record on purpose (the analysis resamples by angle), so the hint is noise.
-exudyn.solver.solverCheckMemoryAllocationsThreshold = 10**15
+from ._solve import solve_dopri5
 
 
 @dataclass(frozen=True)
@@ -82,34 +78,34 @@ class FixedAxleRig:
         mbs.Assemble()
 
         s = self.solver
-        h_max = min(s.max_step_s, period_s / s.steps_per_period_max)
-        ss = exu.SimulationSettings()
-        ti = ss.timeIntegration
-        ti.endTime = t_end
-        ti.numberOfSteps = max(1, int(math.ceil(t_end / h_max)))
-        ti.automaticStepSize = True
-        ti.relativeTolerance = s.relative_tolerance
-        ti.absoluteTolerance = s.absolute_tolerance
-        ti.verboseMode = 0
-        ss.solution.file.write = False
-        ss.solution.sensors.writePeriod = 0.0
-        ok = mbs.SolveDynamic(ss, solverType=exu.DynamicSolverType.DOPRI5)
-        if not ok:
-            raise RuntimeError(f"Exudyn DOPRI5 failed at V = {V:.3f} m/s")
+        solve_dopri5(mbs, t_end, min(s.max_step_s, period_s / s.steps_per_period_max), s, f"fixed axle, V = {V:.3f} m/s")
         data = mbs.GetSensorStoredData(sensor)
         t, phi, Om, u = data[:, 0], data[:, 1], data[:, 2], data[:, 3]
         r = np.array([axle.r(r_nom, ti_) for ti_ in t])
-        forces = law.evaluate(phi, Om, V, r, u)
-        # forces on the rim: the contact forces plus the unbalance's centrifugal force (the axle holds both)
-        ux, uz = law.nonuniformity.unbalance_force(phi, Om)
+        states = {"phi": phi, "Omega": Om, "u": u, "r": r}
+        Fx, Fz = self.rim_forces(states)
         return Result(
-            channels={"time": t, "phi": phi, "Omega": Om, "u": u, "r": r,
-                      "Fx": forces["Fx_N"] + ux, "Fz": forces["Fz_N"] + uz, "My": forces["My_Nm"]},
-            units={"time": "s", "phi": "rad", "Omega": "rad/s", "u": "m", "r": "m",
-                   "Fx": "N", "Fz": "N", "My": "N m"},
+            channels={"time": t, **states, "Fx": Fx, "Fz": Fz},
+            units={"time": "s", "phi": "rad", "Omega": "rad/s", "u": "m", "r": "m", "Fx": "N", "Fz": "N"},
             meta={"rig": "fixed_axle", "tyre": law.tyre.name, "tyre_hash": law.tyre.content_hash,
                   "speed_mps": V, "Iw_kgm2": Iw, "axle": asdict(axle), "solver": s.as_dict(),
-                  "exudyn": exu.__version__, "steps": int(len(t) - 1)})
+                  "exudyn": exu.__version__, "steps": int(len(t) - 1),
+                  "final_state": [float(phi[-1]), float(Om[-1]), float(u[-1])]})
+
+    state_channels = ("phi", "Omega", "u", "r")
+
+    def rim_forces(self, states: dict):
+        """Forces on the rim from state arrays: the contact forces plus the unbalance's centrifugal force
+        (the axle holds both)."""
+        law = self.law
+        f = law.evaluate(states["phi"], states["Omega"], self.V, states["r"], states["u"])
+        ux, uz = law.nonuniformity.unbalance_force(states["phi"], states["Omega"])
+        return f["Fx_N"] + ux, f["Fz_N"] + uz
+
+    def start(self):
+        """Initial state on the linear periodic solution, the time its residual transient needs, Omega0."""
+        lin, x0 = _linear_start(self.law, self.Iw, self.V, self.axle)
+        return x0, SETTLE_FACTOR / lin.slowest_decay_rate, lin.Omega0
 
 
 # ---- operating points ----------------------------------------------------------------------------
@@ -137,29 +133,44 @@ def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
     return lin, [0.0, lin.Omega0 + x[0].imag, x[1].imag]
 
 
+def make_rig(law: ContactLaw, Iw_kgm2: float, speed_mps: float, tyre_model: str = "single_point",
+             solver: SolverSettings = SolverSettings()):
+    """The fixed-axle rig for a tyre body: ``single_point`` (thesis) or ``rigid_ring``."""
+    from ..models.tyre_body import check_tyre_model
+    if check_tyre_model(tyre_model) == "rigid_ring":
+        from .fixed_axle_ring import RingFixedAxleRig
+        return RingFixedAxleRig(law.tyre, law.nonuniformity, Iw_kgm2, speed_mps, solver=solver)
+    return FixedAxleRig(law, Iw_kgm2, speed_mps, solver=solver)
+
+
 def steady_rolling(law: ContactLaw, Iw_kgm2: float, speed_mps: float,
-                   solver: SolverSettings = SolverSettings(), n_rev: int = 2) -> dict:
-    """Roll at constant speed until periodic; forces over whole revolutions.
+                   solver: SolverSettings = SolverSettings(), n_rev: int = 2,
+                   tyre_model: str = "single_point") -> dict:
+    """Roll at constant speed until periodic; forces on the rim over whole revolutions.
 
     Returns scalars: Fx_pp_N, Fz_pp_N, Fx_h{n}_N / Fz_h{n}_N (amplitude of order n),
     their phases, Fz_mean_N, periodicity error, simulated time, steps.
+    For ``tyre_model="rigid_ring"`` the ring is built from ``law.tyre`` and ``law.nonuniformity``.
     """
     if not speed_mps > 0:
         raise ValueError(f"speed must be > 0 m/s, got {speed_mps}")
-    rig = FixedAxleRig(law, Iw_kgm2, speed_mps, solver=solver)
-    lin, x0 = _linear_start(law, Iw_kgm2, speed_mps, AxleMotion())
-    T = 2 * math.pi / lin.Omega0
-    t_run = SETTLE_FACTOR / lin.slowest_decay_rate + (n_rev + 0.05) * T
+    rig = make_rig(law, Iw_kgm2, speed_mps, tyre_model, solver)
+    x0, settle, Omega0 = rig.start()
+    T = 2 * math.pi / Omega0
+    t_run = settle + (n_rev + 0.05) * T
     sim_time, steps = 0.0, 0
     for _ in range(MAX_EXTENSIONS + 1):
         res = rig.run(t_run, x0, T)
         sim_time += t_run
         steps += res.meta["steps"]
-        revs = {k: revolutions(res["phi"], res[k], n_rev) for k in ("Fx", "Fz")}
+        # resample the smooth states by angle and evaluate forces there: a narrow profile peak is then
+        # exact at every grid angle instead of being cut by interpolating forces between solver steps
+        states = {k: revolutions(res["phi"], res[k], n_rev) for k in rig.state_channels}
+        revs = dict(zip(("Fx", "Fz"), rig.rim_forces(states)))
         err = max(periodicity_error(revs[k], FORCE_FLOOR_N) for k in revs)
         if err <= PERIODIC_TOL:
             break
-        x0 = [res["phi"][-1], res["Omega"][-1], res["u"][-1]]
+        x0 = res.meta["final_state"]
         t_run *= 2
     out = {"Fx_pp_N": peak_to_peak(revs["Fx"]), "Fz_pp_N": peak_to_peak(revs["Fz"]),
            "Fz_mean_N": float(revs["Fz"][-1].mean()), "Fx_mean_N": float(revs["Fx"][-1].mean())}

@@ -1,0 +1,64 @@
+"""Measured force profiles and the named catalogue."""
+import numpy as np
+import pytest
+
+from nu_exudyn import InputError, load_tyre
+from nu_exudyn.params.nonuniformity_data import (load_force_profile, named_nonuniformity,
+                                                 runout_from_force_profile)
+from nu_exudyn.models.nonuniformity import RunoutEvaluator
+
+
+def _csv(tmp_path, rows, header="angle_deg,Fz_N"):
+    p = tmp_path / "p.csv"
+    p.write_text("# a comment\n" + header + "\n" + "\n".join(rows) + "\n")
+    return p
+
+
+def _good_rows(n=36):
+    return [f"{a},{4000 + 50 * np.sin(np.radians(a)):.3f}" for a in np.arange(0, 360, 360 / n)]
+
+
+@pytest.mark.parametrize("mutate, where", [
+    (lambda r: r[:5] + ["40,abc"] + r[6:], "line 8"),
+    (lambda r: r[:5] + ["50,nan"] + r[6:], "line 8"),
+    (lambda r: r[:5] + [r[4]] + r[6:], "line 8"),          # duplicate angle
+    (lambda r: r[:18], "angle_deg"),                        # covers half a revolution
+    (lambda r: r[:5] + ["30,4000"] + r[6:], "line 8"),      # angle goes back
+    (lambda r: r + ["365,4000"], "line"),
+])
+def test_bad_profiles_name_the_line(tmp_path, mutate, where):
+    p = _csv(tmp_path, mutate(_good_rows()))
+    with pytest.raises(InputError) as err:
+        load_force_profile(p)
+    assert where in str(err.value) and str(p) in str(err.value)
+
+
+def test_profile_scaled_to_target_amplitude(tmp_path):
+    angle, fz = load_force_profile(_csv(tmp_path, _good_rows(360)))
+    tyre = load_tyre("radial_vehicle")
+    prof = runout_from_force_profile(angle, fz, tyre.CFz_N_per_m, target_fz_amp_N=180.0)
+    ev = RunoutEvaluator(prof)
+    phi = np.linspace(0, 2 * np.pi, 3601)
+    rc = np.array([ev(p)[0] for p in phi])
+    assert tyre.CFz_N_per_m * np.ptp(rc) / 2 == pytest.approx(180.0, rel=2e-3)
+
+
+def test_catalogue_names_and_targets():
+    tyre = load_tyre("radial_vehicle")
+    stiff = named_nonuniformity("stiffness", tyre)
+    assert stiff.cfza_N_per_m * tyre.rho0_m == pytest.approx(180.0)
+    combo = named_nonuniformity("runout+stiffness", tyre, theta_rad=np.pi)
+    assert combo.cfza_phase_rad == pytest.approx(np.pi) and combo.runout.series()[0].amplitude_m == pytest.approx(0.9e-3)
+    for name in ("peak", "harmonic"):
+        series = named_nonuniformity(name, tyre).runout.series()
+        assert len(series) > 3
+    with pytest.raises(InputError, match="unknown name"):
+        named_nonuniformity("wobble", tyre)
+
+
+def test_peak_profile_is_narrow_and_harmonic_is_first_order():
+    tyre = load_tyre("radial_vehicle")
+    peak = {h.order: h.amplitude_m for h in named_nonuniformity("peak", tyre).runout.series()}
+    harm = {h.order: h.amplitude_m for h in named_nonuniformity("harmonic", tyre).runout.series()}
+    assert harm[1] > 5 * max(harm.get(2, 0), harm.get(3, 0))
+    assert peak.get(5, 0) > 0.5 * peak[1]      # a narrow bump spreads over many orders
