@@ -84,6 +84,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=1, help="repeat each sweep N times, keep the best")
     ap.add_argument("--step-kmh", type=float, default=1.0, help="speed resolution of the sweep")
+    ap.add_argument("--ring-step-kmh", type=float, default=5.0,
+                    help="speed resolution of the rigid-ring vs single-point sweep (0: skip)")
     args = ap.parse_args()
 
     study = get_study("fixed-axle-runout")
@@ -112,6 +114,24 @@ def main():
     same = failed == 0 and all(p["Fx_h1_N"] == s["Fx_h1_N"] for p, s in zip(par_rows, exu_rows))
     print(f"extra: exudyn parallel map_points(jobs=2) wall {t_par:.2f} s "
           f"(speed-up {t_exu / t_par:.2f} over serial exudyn; failed {failed}; identical to serial: {same})")
+    if args.ring_step_kmh > 0:
+        ring_sweep(args.ring_step_kmh, args.repeat)
+
+
+def ring_sweep(step_kmh, repeat):
+    """Rigid-ring against single-point fixed-axle sweep (radial vehicle tyre, 0.9 mm runout), serial."""
+    study = get_study("fixed-axle-tyre-models")
+    tyre = load_tyre(study.tyre)
+    law = ContactLaw(tyre, study.nonuniformity)
+    Iw = tyre.Iw_nonuniformity_kgm2
+    speeds = list(np.arange(step_kmh, 150.0 + 1e-9, step_kmh))
+    times = {}
+    for model in ("single_point", "rigid_ring"):
+        times[model], rows = best_of(repeat, lambda: [fa.steady_rolling(law, Iw, v * KMH, tyre_model=model)
+                                                       for v in speeds])
+        print(f"{model:14s} sweep {len(speeds)} speeds {speeds[0]:g}..{speeds[-1]:g} km/h: wall "
+              f"{times[model]:7.2f} s, steps {sum(r['steps'] for r in rows):9d}")
+    print(f"ratio rigid_ring/single_point = {times['rigid_ring'] / times['single_point']:.1f}")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,8 @@
 
     python rigs/fixed_axle.py --tyre bias_ply --speed-kmh 100 --runout-mm 2.5
     python rigs/fixed_axle.py --tyre bias_ply --speed-kmh 60 --cfza 30082 --theta-deg 0
+    python rigs/fixed_axle.py --tyre radial_vehicle --tyre-model rigid_ring --nonuniformity peak
+    python rigs/fixed_axle.py --tyre radial_vehicle --profile my_rfv.csv --target-fz-amp 180
 
 A thin script over the package's public API (nu_exudyn). Exit code 2 on bad input.
 """
@@ -36,37 +38,58 @@ def main(argv=None):
     p.add_argument("--runout-mm", type=number("--runout-mm", allow_zero=True), default=2.5, help="first-harmonic radial runout")
     p.add_argument("--cfza", type=number("--cfza", allow_zero=True), default=0.0, help="radial-stiffness variation CFza [N/m]")
     p.add_argument("--theta-deg", type=float, default=0.0, help="phase of the stiffness variation to the runout [deg]")
+    p.add_argument("--tyre-model", default="single_point", help="single_point | rigid_ring")
+    p.add_argument("--nonuniformity", default=None,
+                   help="a name from vehicle/nonuniformity/catalogue.toml, or several joined by '+' "
+                        "(replaces --runout-mm/--cfza)")
+    p.add_argument("--profile", type=Path, default=None,
+                   help="measured radial force profile CSV (angle_deg,Fz_N), turned into runout (section 5.3)")
+    p.add_argument("--target-fz-amp", type=number("--target-fz-amp"), default=None,
+                   help="scale --profile to this fixed-axle Fz amplitude [N]")
     p.add_argument("--plot", type=Path, default=Path("fixed_axle.png"), help="where to save the plot")
     args = p.parse_args(argv)
     try:
         tyre = nu.load_tyre(args.tyre)
+        nu.check_tyre_model(args.tyre_model)
+        nonuni = _nonuniformity(args, tyre)
     except nu.InputError as exc:
         print(f"fixed_axle.py: error: {exc}", file=sys.stderr)
         return 2
-    nonuni = nu.Nonuniformity.first_harmonic_runout(args.runout_mm * 1e-3)
-    if args.cfza:
-        nonuni = nonuni + nu.Nonuniformity.stiffness_variation(args.cfza, math.radians(args.theta_deg))
     law = nu.ContactLaw(tyre, nonuni)
     V = args.speed_kmh / 3.6
-    out = nu.steady_rolling(law, tyre.Iw_nonuniformity_kgm2, V)
-    print(f"tyre {tyre.name}, V = {args.speed_kmh:g} km/h, {nonuni.label or 'uniform'}")
+    out = nu.steady_rolling(law, tyre.Iw_nonuniformity_kgm2, V, tyre_model=args.tyre_model)
+    print(f"tyre {tyre.name} ({args.tyre_model}), V = {args.speed_kmh:g} km/h, {nonuni.label or 'uniform'}")
     for k in ("Fx", "Fz"):
         harm = ", ".join(f"h{n} {out[f'{k}_h{n}_N']:.2f} N" for n in (1, 2, 3, 4))
         print(f"  {k}: peak-to-peak {out[f'{k}_pp_N']:.2f} N ({harm})")
     print(f"  mean Fz {out['Fz_mean_N']:.1f} N, periodicity error {out['periodicity_error']:.1e}")
-    _plot(law, tyre, V, args.plot)
+    _plot(law, tyre, V, args.tyre_model, args.plot)
     print(f"  plot: {args.plot}")
     return 0
 
 
-def _plot(law, tyre, V, path):
+def _nonuniformity(args, tyre):
+    if args.profile is not None:
+        angle, fz = nu.load_force_profile(args.profile)
+        prof = nu.runout_from_force_profile(angle, fz, tyre.CFz_N_per_m, args.target_fz_amp)
+        return nu.Nonuniformity(runout=prof, label=f"profile {args.profile.name}")
+    if args.nonuniformity:
+        return nu.named_nonuniformity(args.nonuniformity, tyre)
+    nonuni = nu.Nonuniformity.first_harmonic_runout(args.runout_mm * 1e-3)
+    if args.cfza:
+        nonuni = nonuni + nu.Nonuniformity.stiffness_variation(args.cfza, math.radians(args.theta_deg))
+    return nonuni
+
+
+def _plot(law, tyre, V, tyre_model, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
-    rig = nu.FixedAxleRig(law, tyre.Iw_nonuniformity_kgm2, V)
-    T = 2 * math.pi * law.re0_m / V
-    res = rig.run(3 * T, [0.0, V / law.re0_m, 0.0], T)
+    rig = nu.make_rig(law, tyre.Iw_nonuniformity_kgm2, V, tyre_model)
+    x0, settle, Omega0 = rig.start()
+    T = 2 * math.pi / Omega0
+    res = rig.run(3 * T, x0, T)
     fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
     for ax, k in zip(axes, ("Fx", "Fz")):
         ax.plot(np.degrees(res["phi"]), res[k])

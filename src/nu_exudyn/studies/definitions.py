@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..models.nonuniformity import Nonuniformity
+from ..params.tyre import resolve_tyre_path
 
 
 def _grid(start, stop, step):
@@ -29,12 +30,24 @@ class Study:
     freqs_hz: tuple = ()
     quick_freqs_hz: tuple = ()
     z0_m: float = 1e-4                      # frf_axle_height: axle-height amplitude
+    tyre_models: tuple = ("single_point",)  # tyre bodies compared (models.tyre_body.TYRE_MODELS)
 
     def grid(self, quick: bool):
         if self.kind == "frf_axle_height":
             freqs = self.quick_freqs_hz if quick else self.freqs_hz
             return [(v, f) for v in self.speeds_mps for f in freqs]
-        return list(self.quick_speeds_kmh if quick else self.speeds_kmh)
+        speeds = list(self.quick_speeds_kmh if quick else self.speeds_kmh)
+        if self.kind == "fixed_axle_tyre_models":
+            return [(m, v) for m in self.tyre_models for v in speeds]
+        return speeds
+
+    def parameter_files(self, tyre=None) -> tuple:
+        """The data files this study reads; their contents are part of its cache key.
+
+        ``tyre`` is the override the runner was given. A study that reads more (vehicle data, a
+        measured profile) must list those files here too, or editing them would not rerun it.
+        """
+        return (resolve_tyre_path(tyre or self.tyre),)
 
 
 _SPEEDS = _grid(1.0, 150.0, 1.0)   # V = 0 does not roll: the sweep starts at 1 km/h
@@ -61,6 +74,12 @@ STUDIES = {s.name: s for s in [
           kind="frf_runout", tyre="bias_ply",
           nonuniformity=Nonuniformity.first_harmonic_runout(2.5e-3),
           speeds_kmh=_SPEEDS, quick_speeds_kmh=_QUICK_SPEEDS),
+    Study(name="fixed-axle-tyre-models", figure="beyond the thesis (cf. Fig. 5.4)",
+          title="Fixed axle: single-point against rigid-ring tyre, radial runout 0.9 mm (radial vehicle tyre)",
+          kind="fixed_axle_tyre_models", tyre="radial_vehicle",
+          nonuniformity=Nonuniformity.first_harmonic_runout(0.9e-3),
+          tyre_models=("single_point", "rigid_ring"),
+          speeds_kmh=_grid(2.0, 150.0, 2.0), quick_speeds_kmh=(10.0, 40.0, 80.0, 120.0, 150.0)),
 ]}
 
 
