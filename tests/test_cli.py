@@ -14,6 +14,7 @@ REQUIRED = {
     "fixed-axle-stiffness": {"speed_kmh", "Fx_pp_N", "Fz_pp_N"},
     "frf-axle-height": {"speed_mps", "freq_hz", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
     "frf-runout": {"speed_kmh", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
+    "fixed-axle-tyre-models": {"tyre_model", "speed_kmh", "Fx_pp_N", "Fz_pp_N", "Fx_h1_N", "Fz_h1_N"},
 }
 
 
@@ -30,7 +31,7 @@ def test_all_quick_writes_every_study(tmp_path):
     for name, cols in REQUIRED.items():
         df = pd.read_csv(tmp_path / name / "data.csv")
         assert cols <= set(df.columns), name
-        assert len(df) >= 10 and (df["status"] == "ok").all()
+        assert len(df) >= 10 and (df["status"] == "ok").all(), name
         assert (tmp_path / name / "figure.png").stat().st_size > 10_000
     assert "fixed-axle-runout" in (tmp_path / "index.html").read_text()
 
