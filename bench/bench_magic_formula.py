@@ -29,15 +29,16 @@ def main(argv=None):
     g, Fz = rng.uniform(-0.03, 0.03, n).tolist(), rng.uniform(1000.0, 8000.0, n).tolist()
     forces = list(zip(k, al, g, Fz, [20.0] * n))
     rates = list(zip(k, al, [0.0] * n, [0.0] * n, [20.0] * n, Fz))
-    print(f"forces(kappa, alpha, gamma, Fz, Vx)      {per_call_us(tyre.forces, forces):7.2f} us/call")
-    print(f"forces_and_moments(...)                  {per_call_us(tyre.forces_and_moments, forces):7.2f} us/call")
-    print(f"slip_rates(...)                          {per_call_us(tyre.slip_rates, rates):7.2f} us/call")
+    for label, fn, args in (("forces(kappa, alpha, gamma, Fz, Vx)", tyre.forces, forces),
+                            ("forces_and_moments(...)", tyre.forces_and_moments, forces),
+                            ("slip_rates(...)", tyre.slip_rates, rates)):
+        print(f"{label:<40s} {per_call_us(fn, args):7.2f} us/call")
     m = a.points
     arrays = [rng.uniform(-0.2, 0.2, m), rng.uniform(-0.2, 0.2, m), rng.uniform(-0.03, 0.03, m),
               rng.uniform(1000.0, 8000.0, m), np.full(m, 20.0)]
     t0 = time.perf_counter()
     tyre.evaluate(*arrays)
-    print(f"evaluate(arrays of {m})             {(time.perf_counter() - t0) / m * 1e6:7.3f} us/point")
+    print(f"{f'evaluate(arrays of {m})':<40s} {(time.perf_counter() - t0) / m * 1e6:7.3f} us/point")
 
 
 if __name__ == "__main__":

@@ -4,11 +4,13 @@ Every reference value is computed here from the file's coefficients with the PAC
 out in the test, not taken from the implementation.
 """
 import math
+from pathlib import Path
 import re
 
 import numpy as np
 import pytest
 
+from nu_exudyn.errors import InputError
 from nu_exudyn.models.magic_formula import MagicFormulaTyre, SIGMA_FLOOR_M
 from nu_exudyn.params.tir import load_tir
 from test_tir import TIR_PATH, TIR_TEXT, assert_edit_fails, set_entries, write_tir
@@ -175,7 +177,8 @@ def test_fy_and_mz_hand_computed_with_camber(tyre_and_p):
     Cy = p["PCY1"] * p["LCY"]
     Dy = (p["PDY1"] + p["PDY2"] * d) * (1 - p["PDY3"] * gy ** 2) * p["LMUY"] * Fz
     Ey = (p["PEY1"] + p["PEY2"] * d) * (1 - (p["PEY3"] + p["PEY4"] * gy)) * p["LEY"]     # sgn(ay) = +1
-    Ky = p["PKY1"] * F0 * math.sin(2 * math.atan(Fz / (p["PKY2"] * F0))) * (1 - p["PKY3"] * abs(gy)) * p["LKY"]
+    Ky = p["PKY1"] * F0 * math.sin(2 * math.atan(Fz / (p["PKY2"] * F0))) \
+        * (1 - p["PKY3"] * abs(gy)) * p["LKY"]
     By = Ky / (Cy * Dy)
     SVy = Fz * ((p["PVY1"] + p["PVY2"] * d) * p["LVY"] + (p["PVY3"] + p["PVY4"] * d) * gy) * p["LMUY"]
     Fy0 = Dy * math.sin(Cy * math.atan(By * ay - Ey * (By * ay - math.atan(By * ay)))) + SVy
@@ -327,3 +330,45 @@ def test_lag_reaches_63_percent_of_a_step_in_one_relaxation_length(tyre):
 ])
 def test_files_the_model_cannot_use_give_one_line_errors(tmp_path, edit, key):
     assert_edit_fails(tmp_path, edit, key, MagicFormulaTyre.from_file)
+
+
+def test_tyre_on_the_other_side_is_the_mirror_image(tyre):
+    right = MagicFormulaTyre.from_file(TIR_PATH, side="right")
+    assert tyre.side == "LEFT" and right.side == "RIGHT"
+    assert MagicFormulaTyre.from_file(TIR_PATH, side="left").forces(0.02, 0.03, 0.01, 4000.0) == \
+        tyre.forces(0.02, 0.03, 0.01, 4000.0)
+    for k, a, g in ((0.02, 0.03, 0.01), (-0.1, -0.05, 0.02), (0.0, 0.0, 0.0)):
+        Fx, Fy, Mz, Mx, My = tyre.forces_and_moments(k, -a, -g, 4000.0, 20.0)
+        assert right.forces_and_moments(k, a, g, 4000.0, 20.0) == pytest.approx((Fx, -Fy, -Mz, -Mx, My),
+                                                                                 rel=1e-14, abs=1e-12)
+        assert right.fy_pure(a, 4000.0, g) == pytest.approx(-tyre.fy_pure(-a, 4000.0, -g), rel=1e-14)
+        assert right.mz_pure(a, 4000.0, g) == pytest.approx(-tyre.mz_pure(-a, 4000.0, -g), rel=1e-14)
+        assert right.fx_pure(k, 4000.0, g) == pytest.approx(tyre.fx_pure(k, 4000.0, -g), rel=1e-14)
+    out = right.evaluate([0.02, -0.1], [0.03, -0.05], [0.01, 0.02], 4000.0)
+    assert out["Fy_N"][1] == pytest.approx(right.forces(-0.1, -0.05, 0.02, 4000.0)[1], rel=1e-12)
+    with pytest.raises(InputError, match="side"):
+        MagicFormulaTyre.from_file(TIR_PATH, side="middle")
+
+
+def test_velocity_form_of_the_lag_matches_the_slip_form(tyre):
+    Vx, Fz = 15.0, 4000.0
+    Vsx, Vsy = -0.6, 0.3                       # kappa = 0.04, tan(alpha) = 0.02
+    kappa, alpha = -Vsx / Vx, Vsy / Vx
+    np.testing.assert_allclose(tyre.slip_rates_from_velocities(Vsx, Vsy, 0.01, 0.005, Vx, Fz),
+                               tyre.slip_rates(kappa, alpha, 0.01, 0.005, Vx, Fz), rtol=1e-12)
+    # at standstill the lag still follows a slip velocity, with no division by Vx
+    dk, da = tyre.slip_rates_from_velocities(-0.1, 0.05, 0.0, 0.0, 0.0, Fz)
+    sk, sa = tyre.relaxation_lengths(Fz)
+    assert (dk, da) == pytest.approx((0.1 / sk, 0.05 / sa), rel=1e-12)
+
+
+def test_model_and_parser_import_neither_exudyn_nor_plotting():
+    import ast
+    import nu_exudyn.models.magic_formula as mf
+    import nu_exudyn.params.tir as tir
+    for module in (mf, tir):
+        tree = ast.parse(Path(module.__file__).read_text())
+        names = {a.name.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        names |= {n.module.split(".")[0] for n in ast.walk(tree)
+                  if isinstance(n, ast.ImportFrom) and n.module and n.level == 0}
+        assert not names & {"exudyn", "matplotlib", "jinja2"}, module.__name__

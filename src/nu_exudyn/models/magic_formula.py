@@ -11,13 +11,13 @@ Sign conventions (ISO 8855 / TYDEX W axis, the axes PAC2002 property files are w
 * Longitudinal slip ``kappa = (Omega*re - Vx)/|Vx|``: positive when driving; Fx > 0 then.
 * Slip angle ``alpha = atan(Vsy/|Vx|)``, Vsy the lateral velocity of the contact point (positive to the
   left): a positive slip angle gives a negative Fy (PKY1 < 0 in the file) and a positive, aligning Mz.
-* Camber ``gamma`` positive when the top of the wheel leans to the right (rotation about +x).
+* Camber ``gamma``: rotation about +x, positive when the top of the wheel leans to the right.
 * ``Fz`` > 0 is the load pressing the tyre on the road; Fz <= 0 (lift-off) gives zero forces.
 * Units SI: N, N m, rad, m, s. Forward running (Vx >= 0) only; see "left out".
 
-PAC2002 equations implemented (Pacejka, *Tyre and Vehicle Dynamics*, 2002, eqs. 4.E1-4.E71 in the
-MF-Tyre 5.2 form used by ADAMS PAC2002; Fz0' = FNOMIN*LFZO, dfz = (Fz - Fz0')/Fz0')
---------------------------------------------------------------------------------------------------
+PAC2002 equations implemented (Pacejka, *Tyre and Vehicle Dynamics*, 2002, chapter 4, in the
+MF-Tyre 5.2 form of ADAMS PAC2002; Fz0' = FNOMIN*LFZO, dfz = (Fz - Fz0')/Fz0')
+---------------------------------------------------------------------------------------------
 * Pure longitudinal Fx0: SHx, SVx, Cx, mux (with PDX3 camber term), Dx, Ex <= 1 with PEX4*sgn(kappa_x),
   Kx = Fz(PKX1 + PKX2 dfz) exp(PKX3 dfz) LKX, Bx = Kx/(Cx Dx).
 * Pure lateral Fy0: SHy (PHY3 camber), SVy (PVY3/PVY4 camber), Cy, muy = (PDY1 + PDY2 dfz)
@@ -37,7 +37,10 @@ MF-Tyre 5.2 form used by ADAMS PAC2002; Fz0' = FNOMIN*LFZO, dfz = (Fz - Fz0')/Fz
   lag of the slips along the travelled distance: d kappa'/dt = |Vx| (kappa - kappa')/sigma_kappa,
   d alpha'/dt = |Vx| (alpha - alpha')/sigma_alpha (:meth:`MagicFormulaTyre.slip_rates`); evaluating
   the forces at (kappa', alpha') gives the relaxed tyre. Near standstill use the velocity form
-  |Vx| kappa = -Vsx, |Vx| alpha ~ Vsy, which has no 1/Vx.
+  (|Vx| kappa = -Vsx, |Vx| tan alpha = Vsy, small angles), which has no 1/Vx
+  (:meth:`MagicFormulaTyre.slip_rates_from_velocities`).
+* Mounting side: a tyre built with ``side`` opposite to the file's TYRESIDE is the mirror image,
+  (Fx, Fy, Mz, Mx)(kappa, alpha, gamma) = (Fx, -Fy, -Mz, -Mx)(kappa, -alpha, -gamma) of the measured one.
 * Every scale factor L.. of the file multiplies where PAC2002 puts it; an absent one is 1.
 * Inputs are limited to the file's valid ranges (KPUMIN/KPUMAX, ALPMIN/ALPMAX, CAMMIN/CAMMAX, Fz <= FZMAX),
   as MF-Tyre does; absent ranges do not limit.
@@ -47,21 +50,25 @@ Left out
 * Turn slip, inflation-pressure terms (MF 6.1), the MF 6.1 Mx/My extensions, gyroscopic torque
   (QTZ1, MBELT), the vertical model (the rigid-ring/single-point builders own Fz), effective rolling
   radius (BREFF, DREFF, FREFF), contact-patch enveloping, USE_MODE switching (always combined slip),
-  the low-speed damping of VXLOW, reverse running (Vx < 0: slips and forces are not mirrored),
-  TYRESIDE mirroring (the file's side is used as is).
+  the low-speed damping of VXLOW, reverse running (Vx < 0: slips and forces are not mirrored).
+
+Where implementations of "PAC2002" differ, this one follows Pacejka's book / the ADAMS equations:
+muy has (1 - PDY3 gamma_y^2), Ky is scaled by LKY, sigma_kappa has exp(-PTX3 dfz), the equivalent
+slip angles take sgn of alpha_t/alpha_r (here dropped: t and Mzr are even in them). Project Chrono's
+ChPac02Tire, for one, uses (1 + PDY3 gamma^2), LMUY in Ky and exp(+PTX3 dfz).
 
 Defaults for coefficients a PAC2002 file may omit (``Sedan_Pac02Tire.tir`` omits all but the P and Q
 pure-slip sets and PTX/PTY)
 ------------------------------------------------------------------------------------------------------
 * PDX3, QBZ10, SSZ1-SSZ4, QSX1-QSX3, QSY1-QSY4: 0 (the term is absent).
-* Combined slip, when RBX1/RBY1 are absent: RBX1 = 12.35, RBX2 = -10.77, RCX1 = 1.092, RBY1 = 6.461,
-  RBY2 = 4.196, RCY1 = 1.081 -- magnitudes of the passenger-car example tyre in Pacejka's book, NOT
-  fitted to the file's tyre -- with every shift and curvature (RHX1, REX1, REX2, RBY3, REY1, REY2, RHY1,
-  RHY2) and the kappa-induced side force (RVY1-RVY6) at 0, so that combining only reduces the forces
-  and keeps the symmetry of the pure-slip curves. Without them (all R.. = 0) G_xa = G_yk = 1: no
-  combined-slip reduction at all, which a vehicle model must not have.
-* Relaxation, when PTX1/PTY1 are absent: PTX1 = 1, PTX2 = PTX3 = 0 (sigma_kappa = R0 Fz/Fz0') and
-  PTY1 = 1.25, PTY2 = 2 (sigma_alpha = R0 LFZO at Fz = Fz0'): one unloaded radius at nominal load.
+* Combined slip (each absent R.. takes its default): RBX1 = 12.35, RBX2 = -10.77, RCX1 = 1.092,
+  RBY1 = 6.461, RBY2 = 4.196, RCY1 = 1.081 -- stand-ins of passenger-car magnitude, after the example
+  tyre of Pacejka's book, NOT fitted to the file's tyre -- and every shift and curvature (RHX1, REX1,
+  REX2, RBY3, REY1, REY2, RHY1, RHY2) and the kappa-induced side force (RVY1-RVY6) 0, so that combining
+  only reduces the forces and keeps the symmetry of the pure-slip curves. With all R.. = 0 instead,
+  G_xa = G_yk = 1: no combined-slip reduction at all, which a vehicle model must not have.
+* Relaxation (each absent one): PTX1 = 1, PTX2 = PTX3 = 0 (sigma_kappa = R0 Fz/Fz0') and PTY1 = 1.25,
+  PTY2 = 2 (sigma_alpha = R0 LFZO at Fz = Fz0'): about one unloaded radius at nominal load.
 * LONGVL = 16.7 m/s (only scales the QSY3/QSY4 speed terms).
 Missing pure-slip coefficients (the REQUIRED list) are an InputError naming the file and the key.
 """
@@ -208,7 +215,8 @@ def _mz(m, c, kappa, alpha, gamma, Fz, dfz, Fx, Fy, Fy_prime, Kx, lateral):
     Ky, By, Cy, _, SHy, SVy = lateral
     gz = gamma * c.LGAZ
     at = alpha + c.QHZ1 + c.QHZ2 * dfz + (c.QHZ3 + c.QHZ4 * dfz) * gz
-    Bt = (c.QBZ1 + c.QBZ2 * dfz + c.QBZ3 * dfz * dfz) * (1.0 + c.QBZ4 * gz + c.QBZ5 * m.abs(gz)) * c.LKY / c.LMUY
+    Bt = ((c.QBZ1 + c.QBZ2 * dfz + c.QBZ3 * dfz * dfz) * (1.0 + c.QBZ4 * gz + c.QBZ5 * m.abs(gz))
+          * c.LKY / c.LMUY)
     Ct = c.QCZ1
     Dt = Fz * (c.QDZ1 + c.QDZ2 * dfz) * (1.0 + c.QDZ3 * gz + c.QDZ4 * gz * gz) * (c.R0 / c.Fz0p) * c.LTR
     Et = m.minimum((c.QEZ1 + c.QEZ2 * dfz + c.QEZ3 * dfz * dfz)
@@ -248,7 +256,8 @@ def _moments(m, c, Fx, Fy, gamma, Fz, Vx):
     """(Mx, My): overturning moment and rolling resistance."""
     Mx = c.R0 * Fz * (c.QSX1 * c.LVMX - c.QSX2 * gamma + c.QSX3 * Fy / c.Fz0p) * c.LMX
     v = Vx / c.LONGVL
-    My = -m.sign(Vx) * c.R0 * Fz * (c.QSY1 + c.QSY2 * Fx / c.FNOMIN + c.QSY3 * m.abs(v) + c.QSY4 * v ** 4) * c.LMY
+    My = (-m.sign(Vx) * c.R0 * Fz * c.LMY
+          * (c.QSY1 + c.QSY2 * Fx / c.FNOMIN + c.QSY3 * m.abs(v) + c.QSY4 * v ** 4))
     return Mx, My
 
 
@@ -276,13 +285,23 @@ class MagicFormulaTyre:
 
     DEFAULT_FILE = "Sedan_Pac02Tire.tir"
 
-    def __init__(self, tir: TirParams):
+    def __init__(self, tir: TirParams, side=None):
+        """``side`` 'left' or 'right': where the tyre is mounted; None (default) = the file's TYRESIDE,
+        i.e. the measured tyre as is. The opposite side gives the mirror image."""
         self.tir = tir
         self.coefficients = coefficients_from_tir(tir)
+        measured = tir.string("TYRESIDE", "LEFT").strip().upper()
+        if measured not in ("LEFT", "RIGHT", "UNKNOWN"):
+            raise InputError(tir.source_file, "TYRESIDE", f"expected 'LEFT' or 'RIGHT', got {measured!r}")
+        if side is not None and str(side).upper() not in ("LEFT", "RIGHT"):
+            raise InputError("MagicFormulaTyre", "side", f"expected 'left', 'right' or None, got {side!r}")
+        measured = "LEFT" if measured == "UNKNOWN" else measured
+        self.side = measured if side is None else str(side).upper()
+        self._mirror = 1.0 if self.side == measured else -1.0
 
     @classmethod
-    def from_file(cls, path=None):
-        return cls(load_tir(path if path is not None else vehicle_dir() / "tyres" / cls.DEFAULT_FILE))
+    def from_file(cls, path=None, side=None):
+        return cls(load_tir(path if path is not None else vehicle_dir() / "tyres" / cls.DEFAULT_FILE), side)
 
     @property
     def nominal_load_N(self) -> float:
@@ -295,16 +314,20 @@ class MagicFormulaTyre:
         c = self.coefficients
         if Fz <= 0.0:
             return 0.0, 0.0, 0.0
-        return _combined(_MATH, c, *_limit(_MATH, c, kappa, alpha, gamma, Fz))
+        s = self._mirror
+        Fx, Fy, Mz = _combined(_MATH, c, *_limit(_MATH, c, kappa, s * alpha, s * gamma, Fz))
+        return Fx, s * Fy, s * Mz
 
     def forces_and_moments(self, kappa, alpha, gamma, Fz, Vx=0.0):
         """(Fx, Fy, Mz, Mx, My) for scalar inputs; My needs Vx [m/s]."""
         c = self.coefficients
         if Fz <= 0.0:
             return 0.0, 0.0, 0.0, 0.0, 0.0
-        kappa, alpha, gamma, Fz = _limit(_MATH, c, kappa, alpha, gamma, Fz)
+        s = self._mirror
+        kappa, alpha, gamma, Fz = _limit(_MATH, c, kappa, s * alpha, s * gamma, Fz)
         Fx, Fy, Mz = _combined(_MATH, c, kappa, alpha, gamma, Fz)
-        return (Fx, Fy, Mz) + _moments(_MATH, c, Fx, Fy, gamma, Fz, Vx)
+        Mx, My = _moments(_MATH, c, Fx, Fy, gamma, Fz, Vx)
+        return Fx, s * Fy, s * Mz, s * Mx, My
 
     def evaluate(self, kappa, alpha, gamma, Fz, Vx=0.0) -> dict:
         """Array version of :meth:`forces_and_moments` (inputs broadcast): dict of arrays
@@ -313,18 +336,26 @@ class MagicFormulaTyre:
         kappa, alpha, gamma, Fz, Vx = np.broadcast_arrays(*(np.asarray(v, dtype=float)
                                                             for v in (kappa, alpha, gamma, Fz, Vx)))
         loaded = Fz > 0.0
+        s = self._mirror
         # evaluate the unloaded points at Fz0' (finite everywhere) and zero them afterwards
-        kappa, alpha, gamma, Fz_l = _limit(_NP, c, kappa, alpha, gamma, np.where(loaded, Fz, c.Fz0p))
+        kappa, alpha, gamma, Fz_l = _limit(_NP, c, kappa, s * alpha, s * gamma, np.where(loaded, Fz, c.Fz0p))
         Fx, Fy, Mz = _combined(_NP, c, kappa, alpha, gamma, Fz_l)
         Mx, My = _moments(_NP, c, Fx, Fy, gamma, Fz_l, Vx)
         names = ("Fx_N", "Fy_N", "Mz_Nm", "Mx_Nm", "My_Nm")
-        return {n: np.where(loaded, v, 0.0) for n, v in zip(names, (Fx, Fy, Mz, Mx, My))}
+        return {n: np.where(loaded, v, 0.0) for n, v in zip(names, (Fx, s * Fy, s * Mz, s * Mx, My))}
 
     def _pure(self, which, slip, Fz, gamma):
         c = self.coefficients
         m = _MATH if _is_scalar(slip, Fz, gamma) else _NP
         if m is _NP:
             slip, Fz, gamma = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (slip, Fz, gamma)))
+        s = self._mirror
+        if which == "x":
+            return self._pure_measured(m, c, which, slip, Fz, s * gamma)
+        return s * self._pure_measured(m, c, which, s * slip, Fz, s * gamma)
+
+    @staticmethod
+    def _pure_measured(m, c, which, slip, Fz, gamma):
         lo, hi = ("KPUMIN", "KPUMAX") if which == "x" else ("ALPMIN", "ALPMAX")
         slip = m.clip(slip, getattr(c, lo), getattr(c, hi))
         gamma = m.clip(gamma, c.CAMMIN, c.CAMMAX)
@@ -357,7 +388,7 @@ class MagicFormulaTyre:
         return Fz * (c.PKX1 + c.PKX2 * dfz) * m.exp(c.PKX3 * dfz) * c.LKX
 
     def cornering_stiffness(self, Fz, gamma=0.0):
-        """Ky = dFy0/dalpha at alpha_y = 0 [N/rad] (negative: ISO signs)."""
+        """Ky = dFy0/dalpha at alpha_y = 0 [N/rad] (negative: ISO signs; |Ky| is even in camber)."""
         m = _MATH if _is_scalar(Fz, gamma) else _NP
         return _ky(m, self.coefficients, Fz, gamma * self.coefficients.LGAY)
 
@@ -373,3 +404,12 @@ class MagicFormulaTyre:
         sk, sa = _sigmas(m, self.coefficients, Fz, gamma)
         v = m.abs(Vx)
         return v * (kappa - kappa_lag) / sk, v * (alpha - alpha_lag) / sa
+
+    def slip_rates_from_velocities(self, Vsx, Vsy, kappa_lag, alpha_lag, Vx, Fz, gamma=0.0):
+        """:meth:`slip_rates` written with the slip velocities of the contact point, finite at Vx = 0:
+        Vsx = Vx - Omega*re [m/s] (so |Vx| kappa = -Vsx) and Vsy [m/s] (|Vx| tan alpha = Vsy, taken
+        as |Vx| alpha: small slip angles)."""
+        m = _MATH if _is_scalar(Vsx, Vsy, kappa_lag, alpha_lag, Vx, Fz, gamma) else _NP
+        sk, sa = _sigmas(m, self.coefficients, Fz, gamma)
+        v = m.abs(Vx)
+        return (-Vsx - v * kappa_lag) / sk, (Vsy - v * alpha_lag) / sa

@@ -53,7 +53,8 @@ _DIMENSIONS = {
     "FNOMIN": (0, 1, 0, 0, 0), "FZMIN": (0, 1, 0, 0, 0), "FZMAX": (0, 1, 0, 0, 0),
     "VERTICAL_STIFFNESS": (-1, 1, 0, 0, 0), "BOTTOM_STIFF": (-1, 1, 0, 0, 0),
     "VERTICAL_DAMPING": (-1, 1, 0, 0, 1),
-    "ALPMIN": (0, 0, 1, 0, 0), "ALPMAX": (0, 0, 1, 0, 0), "CAMMIN": (0, 0, 1, 0, 0), "CAMMAX": (0, 0, 1, 0, 0),
+    "ALPMIN": (0, 0, 1, 0, 0), "ALPMAX": (0, 0, 1, 0, 0),
+    "CAMMIN": (0, 0, 1, 0, 0), "CAMMAX": (0, 0, 1, 0, 0),
     "MBELT": (0, 0, 0, 1, 0), "MASS": (0, 0, 0, 1, 0),
     "IXX": (2, 0, 0, 1, 0), "IYY": (2, 0, 0, 1, 0), "BELT_IXX": (2, 0, 0, 1, 0), "BELT_IYY": (2, 0, 0, 1, 0),
 }
