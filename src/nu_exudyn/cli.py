@@ -1,9 +1,14 @@
-"""nu-report: the command line. Exit codes: 0 ok, 1 a study failed, 2 bad usage or input."""
+"""nu-report: the command line. Exit codes: 0 ok, 1 a study failed (or the run was interrupted),
+2 bad usage or input.
+
+Subcommands are a registry of ``Command(name, help, add_arguments, run)``: a new one is a function
+pair and one line in COMMANDS.
+"""
 import argparse
-import math
-import sys
-import time
+from dataclasses import dataclass
 from pathlib import Path
+import sys
+from typing import Callable
 
 from .errors import InputError
 
@@ -25,82 +30,136 @@ def _jobs(text):
     return n
 
 
+def _scheduler(text):
+    if not text.startswith(("tcp://", "tls://", "inproc://", "ucx://")):
+        raise argparse.ArgumentTypeError(f"--scheduler: expected tcp://HOST:PORT, got {text!r}")
+    return text
+
+
+def _run_options(p):
+    p.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default: reports/)")
+    p.add_argument("--quick", action="store_true", help="coarse grids (tests, CI)")
+    p.add_argument("--jobs", type=_jobs, default=None, help="worker processes (default: all cores)")
+    p.add_argument("--scheduler", type=_scheduler, default=None, metavar="tcp://HOST:PORT",
+                   help="run points on this dask.distributed scheduler (needs the 'cluster' extra)")
+    p.add_argument("--no-cache", action="store_true",
+                   help="simulate everything even if cached (the fresh results are stored)")
+    p.add_argument("--cache-dir", type=Path, default=None,
+                   help="result cache (default: $NU_EXUDYN_CACHE or .nu_cache/ beside --out)")
+
+
+def _report_options(p):
+    _run_options(p)
+    p.add_argument("--no-pdf", action="store_true", help="write index.html only")
+
+
+# --- the commands -------------------------------------------------------------------------------
+
+def _list_args(p):
+    pass
+
+
+def cmd_list(args) -> int:
+    from .studies import STUDIES
+    for s in STUDIES.values():
+        print(f"{s.name:24s} {s.figure:18s} {s.title}")
+    return EXIT_OK
+
+
+def _study_args(p):
+    _run_options(p)
+    p.add_argument("name", help="a study name (see nu-report list)")
+    p.add_argument("--tyre", default=None, help="tyre set name or path to a .toml (overrides the study's)")
+
+
+def _setup(args, n_studies):
+    from .pipeline.cache import ResultCache, default_cache_dir
+    from .pipeline.executor import DaskBackend
+    from .pipeline.progress import Progress
+    cache = ResultCache(args.cache_dir or default_cache_dir(args.out))
+    jobs = DaskBackend(args.scheduler) if args.scheduler else args.jobs
+    return cache, jobs, Progress(n_studies)
+
+
+def _meta(args, jobs):
+    from .pipeline.cache import _versions
+    return {"quick": args.quick, "jobs": getattr(jobs, "address", jobs), "versions": _versions()}
+
+
+def cmd_study(args) -> int:
+    from .pipeline.runner import run_studies
+    cache, jobs, progress = _setup(args, 1)
+    [run] = run_studies([args.name], args.out, args.quick, jobs, cache, args.no_cache, progress, args.tyre)
+    return EXIT_STUDY_FAILED if run.failed else EXIT_OK
+
+
+def cmd_all(args) -> int:
+    from .pipeline.runner import run_studies
+    from .report.html import write_report
+    from .report.numbers import read_numbers
+    from .studies import STUDIES
+    cache, jobs, progress = _setup(args, len(STUDIES))
+    previous = read_numbers(args.out)
+    runs = run_studies(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress)
+    paths = write_report(args.out, runs, previous, pdf=not args.no_pdf, meta=_meta(args, jobs))
+    print("report: " + ", ".join(str(p) for k, p in paths.items() if k != "numbers"))
+    return EXIT_STUDY_FAILED if any(r.failed for r in runs) else EXIT_OK
+
+
+def cmd_nightly(args) -> int:
+    from .pipeline.nightly import StudyFailed, nightly
+    from .studies import STUDIES
+    cache, jobs, progress = _setup(args, len(STUDIES))
+    try:
+        runs, entry = nightly(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress,
+                              pdf=not args.no_pdf, meta=_meta(args, jobs))
+    except StudyFailed as exc:
+        print(f"nu-report: nightly: {exc}; the last report is kept", file=sys.stderr)
+        return EXIT_STUDY_FAILED
+    print(f"nightly: report swapped into {args.out}, history {args.out / entry}")
+    return EXIT_OK
+
+
+@dataclass(frozen=True)
+class Command:
+    name: str
+    help: str
+    add_arguments: Callable
+    run: Callable
+
+
+COMMANDS = [
+    Command("list", "list every study with the thesis figure it redoes", _list_args, cmd_list),
+    Command("study", "run one study: OUT/NAME/{data.csv,figure.png,summary.json}", _study_args, cmd_study),
+    Command("all", "run every study (cached) and write OUT/index.html and OUT/report.pdf", _report_options, cmd_all),
+    Command("nightly", "rerun what changed, swap in the new report atomically, keep OUT/history/",
+            _report_options, cmd_nightly),
+]
+
+
 def build_parser():
-    p = _Parser(prog="nu-report", description="Tyre non-uniformity studies on Exudyn: reproduce the thesis, write the report.")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    sub.add_parser("list", help="list every study with the thesis figure it redoes")
-    common = _Parser(add_help=False)
-    common.add_argument("--out", type=Path, default=Path("reports"), help="output folder (default: reports/)")
-    common.add_argument("--quick", action="store_true", help="coarse grids (tests, CI)")
-    common.add_argument("--jobs", type=_jobs, default=None, help="worker processes (default: all cores)")
-    s = sub.add_parser("study", parents=[common], help="run one study: OUT/NAME/data.csv and figure.png")
-    s.add_argument("name")
-    s.add_argument("--tyre", default=None, help="tyre set name or path to a .toml (overrides the study's)")
-    sub.add_parser("all", parents=[common], help="run every study")
+    p = _Parser(prog="nu-report", description="Tyre non-uniformity studies on Exudyn: reproduce the thesis, "
+                "write the report.", epilog="exit codes: 0 ok, 1 a study failed or the run was interrupted, "
+                "2 bad usage or input. 'nu-report COMMAND --help' for a command's options.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
+    for c in COMMANDS:
+        c.add_arguments(sub.add_parser(c.name, help=c.help, description=c.help))
     return p
-
-
-def _progress(name):
-    tty = sys.stderr.isatty()
-    start = time.time()
-
-    def report(done, total):
-        if tty:
-            sys.stderr.write(f"\r{name}: {done}/{total} points, {time.time() - start:.1f} s")
-            if done == total:
-                sys.stderr.write("\n")
-            sys.stderr.flush()
-    return report
-
-
-def run_one(name, out: Path, quick: bool, jobs, tyre=None) -> dict:
-    """Run and write one study. Returns its summary; raises InputError on bad input."""
-    from .studies import get_study, run_study
-    from .studies.run import study_summary
-    from .params.tyre import load_tyre
-    from .output import atomic_dir, write_json
-    from .report.figures import study_figure, save
-
-    study = get_study(name)
-    params = load_tyre(tyre or study.tyre)          # validate before anything is written
-    t0 = time.time()
-    df = run_study(study, quick=quick, jobs=jobs, tyre=tyre, progress=_progress(name))
-    summary = study_summary(study, df, params)
-    summary.update({"study": study.name, "figure": study.figure, "title": study.title, "quick": quick,
-                    "tyre": params.name, "tyre_file": params.source_file, "wall_s": round(time.time() - t0, 2)})
-    with atomic_dir(out / study.name) as tmp:
-        df.to_csv(tmp / "data.csv", index=False)
-        save(study_figure(df, study, summary), tmp / "figure.png")
-        write_json(tmp / "summary.json", summary)
-    failed = summary["failed_points"]
-    print(f"{study.name}: {summary['points']} points, {failed} failed, {summary['wall_s']:.1f} s -> {out / study.name}")
-    return summary
 
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    from .pipeline.signals import Terminated, sigterm_raises
+    run = next(c.run for c in COMMANDS if c.name == args.command)
     try:
-        if args.command == "list":
-            from .studies import STUDIES
-            for s in STUDIES.values():
-                print(f"{s.name:24s} {s.figure:18s} {s.title}")
-            return EXIT_OK
-        if args.command == "study":
-            summary = run_one(args.name, args.out, args.quick, args.jobs, args.tyre)
-            return EXIT_STUDY_FAILED if summary["failed_points"] == summary["points"] else EXIT_OK
-        if args.command == "all":
-            from .studies import STUDIES
-            summaries = [run_one(n, args.out, args.quick, args.jobs) for n in STUDIES]
-            from .report.html import write_index
-            write_index(args.out, summaries)
-            return EXIT_STUDY_FAILED if any(s["failed_points"] == s["points"] for s in summaries) else EXIT_OK
+        with sigterm_raises():
+            return run(args)
     except InputError as exc:
         print(f"nu-report: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("nu-report: interrupted", file=sys.stderr)
+    except (KeyboardInterrupt, Terminated):
+        print("nu-report: interrupted; nothing half-written is left", file=sys.stderr)
         return EXIT_STUDY_FAILED
-    return EXIT_USAGE
 
 
 if __name__ == "__main__":

@@ -1,0 +1,98 @@
+"""Content-addressed result cache: a study's table is reused while nothing that made it has changed.
+
+The key hashes (as canonical JSON): the study value (its frozen-dataclass repr) and the grid it runs,
+the tyre override, the contents of every file ``study.parameter_files()`` names, the package version and
+a hash of the package's source (all ``*.py`` except ``report/``, which only draws), the Exudyn, numpy and
+scipy versions, and the default solver settings. An entry is ``ROOT/kk/KEY/{data.csv,meta.json}``,
+written atomically, so a killed run never leaves a half entry. CSV + JSON: no pickle.
+
+Default ROOT: ``.nu_cache/`` beside the output folder (``reports/`` -> ``./.nu_cache/``, git-ignored);
+``NU_EXUDYN_CACHE`` or ``--cache-dir`` override it.
+"""
+from functools import lru_cache
+import hashlib
+import json
+import os
+from pathlib import Path
+import sys
+
+import pandas as pd
+
+from ..output import atomic_dir, write_json
+from ..paths import project_root
+
+PACKAGE_DIR = Path(__file__).resolve().parents[1]
+TEXT_COLUMNS = ("tyre", "status", "error")     # an all-empty error column must not come back as NaN floats
+
+
+def default_cache_dir(out: Path) -> Path:
+    env = os.environ.get("NU_EXUDYN_CACHE")
+    return Path(env) if env else Path(out).resolve().parent / ".nu_cache"
+
+
+@lru_cache(maxsize=1)
+def source_hash() -> str:
+    h = hashlib.sha256()
+    for path in sorted(PACKAGE_DIR.rglob("*.py")):
+        rel = path.relative_to(PACKAGE_DIR).as_posix()
+        if rel.startswith("report/"):
+            continue
+        h.update(rel.encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
+
+
+def _file_id(path: Path) -> str:
+    """Name a parameter file independently of where the checkout lies (so a moved root keeps its cache)."""
+    path = Path(path).resolve()
+    try:
+        return path.relative_to(project_root().resolve()).as_posix()
+    except ValueError:
+        return str(path)
+
+
+def _versions() -> dict:
+    import exudyn
+    import numpy
+    import scipy
+    from .. import __version__
+    return {"nu_exudyn": __version__, "source": source_hash(), "exudyn": exudyn.__version__,
+            "numpy": numpy.__version__, "scipy": scipy.__version__, "python": "%d.%d" % sys.version_info[:2]}
+
+
+def key_parts(study, quick: bool, tyre=None) -> dict:
+    from ..rigs.fixed_axle import SolverSettings
+    files = {_file_id(p): hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in study.parameter_files(tyre)}
+    return {"study": repr(study), "grid": repr(study.grid(quick)), "tyre_override": None if tyre is None else str(tyre),
+            "parameter_files": files, "versions": _versions(), "solver": SolverSettings().as_dict()}
+
+
+def cache_key(study, quick: bool, tyre=None) -> tuple[str, dict]:
+    parts = key_parts(study, quick, tyre)
+    text = json.dumps(parts, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()[:32], parts
+
+
+class ResultCache:
+    def __init__(self, root: Path):
+        self.root = Path(root)
+
+    def _dir(self, key: str) -> Path:
+        return self.root / key[:2] / key
+
+    def get(self, key: str):
+        """(table, meta) of a stored entry, or None."""
+        folder = self._dir(key)
+        try:
+            meta = json.loads((folder / "meta.json").read_text())
+            df = pd.read_csv(folder / "data.csv", dtype={c: str for c in TEXT_COLUMNS})
+        except (OSError, ValueError):
+            return None
+        for col in TEXT_COLUMNS:
+            if col in df:
+                df[col] = df[col].fillna("")
+        return df, meta
+
+    def put(self, key: str, df: pd.DataFrame, meta: dict):
+        with atomic_dir(self._dir(key)) as tmp:
+            df.to_csv(tmp / "data.csv", index=False)
+            write_json(tmp / "meta.json", {**meta, "key": key})

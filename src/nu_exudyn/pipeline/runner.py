@@ -1,0 +1,82 @@
+"""Run studies through the cache: simulate what changed, reuse the rest, write each study's folder."""
+from dataclasses import dataclass
+from pathlib import Path
+import time
+
+import pandas as pd
+
+from ..output import atomic_dir, write_json
+from ..params.tyre import load_tyre
+from ..studies import get_study, run_study
+from ..studies.run import study_summary
+from .cache import ResultCache, cache_key
+
+
+@dataclass
+class StudyRun:
+    study: object
+    df: pd.DataFrame
+    summary: dict
+    cached: bool
+    key: str
+
+    @property
+    def failed(self) -> bool:
+        """A study failed when none of its points ran (partial failures are reported, not fatal)."""
+        return self.summary["failed_points"] == self.summary["points"]
+
+
+def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | None = None,
+               refresh: bool = False, progress=None) -> StudyRun:
+    """One study: from ``cache`` when its key is there (unless ``refresh``), else simulated and stored.
+
+    Raises InputError on bad input before anything is simulated or written. A table with failed points
+    is not stored, so the next run retries them.
+    """
+    params = load_tyre(tyre or study.tyre)
+    key, parts = cache_key(study, quick, tyre)
+    hit = None if cache is None or refresh else cache.get(key)
+    if hit is not None:
+        df, meta = hit
+        wall = meta.get("wall_s", 0.0)
+    else:
+        t0 = time.time()
+        df = run_study(study, quick=quick, jobs=jobs, tyre=tyre,
+                       progress=progress.points(study.name) if progress else None)
+        wall = round(time.time() - t0, 2)
+        if cache is not None and (df["status"] == "ok").all():
+            cache.put(key, df, {"study": study.name, "quick": quick, "wall_s": wall, "parts": parts})
+    summary = study_summary(study, df, params)
+    summary.update({"study": study.name, "figure": study.figure, "title": study.title, "kind": study.kind,
+                    "quick": quick, "tyre": params.name, "tyre_file": params.source_file,
+                    "tyre_description": params.description, "wall_s": wall, "cached": hit is not None,
+                    "cache_key": key})
+    return StudyRun(study, df, summary, hit is not None, key)
+
+
+def write_study(out: Path, run: StudyRun) -> Path:
+    """OUT/NAME/{data.csv, figure.png, summary.json}, atomically."""
+    from ..report.figures import study_figure, save
+    final = Path(out) / run.study.name
+    with atomic_dir(final) as tmp:
+        run.df.to_csv(tmp / "data.csv", index=False)
+        save(study_figure(run.df, run.study, run.summary), tmp / "figure.png")
+        write_json(tmp / "summary.json", run.summary)
+    return final
+
+
+def run_studies(names, out: Path, quick: bool, jobs=None, cache: ResultCache | None = None,
+                refresh: bool = False, progress=None, tyre=None) -> list[StudyRun]:
+    """Every named study, in order, each written to OUT/NAME/ as soon as it is done."""
+    studies = [get_study(n) for n in names]      # unknown names fail before any work
+    for s in studies:
+        load_tyre(tyre or s.tyre)                 # and so do bad parameter files
+    runs = []
+    for s in studies:
+        run = run_cached(s, quick, jobs, tyre, cache, refresh, progress)
+        where = write_study(out, run)
+        if progress:
+            progress.done(s.name, run.summary["points"], run.summary["failed_points"],
+                          run.summary["wall_s"], run.cached, str(where))
+        runs.append(run)
+    return runs

@@ -1,0 +1,75 @@
+"""Captions written from the data: ranges, where the maxima lie, how far the linear model is from the
+nonlinear rig, failed points and the thesis's numbers beside ours."""
+import numpy as np
+
+from .columns import axes, label_of, linear_pairs, unit_of
+
+PREFERRED = ("Fx_pp_N", "Fz_pp_N")      # what a reader of a force-variation figure looks for first
+
+
+def _fmt(v) -> str:
+    if isinstance(v, str):
+        return v
+    return f"{v:.3g}" if abs(v) < 1e4 else f"{v:.0f}"
+
+
+def _with_unit(v, col) -> str:
+    unit = unit_of(col)
+    return f"{_fmt(v)} {unit}".strip()
+
+
+def _extent(df, col, x) -> str:
+    sub = df[[x, col]].dropna()
+    if sub.empty:
+        return ""
+    name = label_of(col).split(" [")[0]
+    lo, hi = sub[col].min(), sub[col].max()
+    if hi - lo <= 1e-3 * max(abs(hi), abs(lo)):
+        return f"{name} stays at {_with_unit(hi, col)} (within 0.1 %) over the whole range"
+    i = sub[col].idxmax()
+    return (f"{name} spans {_with_unit(sub[col].min(), col)} to "
+            f"{_with_unit(sub[col].max(), col)}, largest at {x.split('_')[0]} = {_with_unit(sub.loc[i, x], x)}")
+
+
+def redoes(figure: str) -> str:
+    """ "redoes thesis Fig. 4.9", or the study's own words when it goes beyond the thesis."""
+    return f"redoes thesis {figure}" if figure.lower().startswith(("fig", "table", "eq")) else figure
+
+
+def agreement(df, nonlinear, linear) -> str:
+    a, b = df[nonlinear].to_numpy(float), df[linear].to_numpy(float)
+    mask = np.isfinite(a) & np.isfinite(b) & (np.abs(b) > 1e-9 * np.nanmax(np.abs(b)))
+    if not mask.any():
+        return ""
+    dev = np.abs(a[mask] - b[mask]) / np.abs(b[mask])
+    return (f"{linear} and {nonlinear} differ by {100 * np.median(dev):.2g} % (median), "
+            f"{100 * dev.max():.2g} % at most")
+
+
+def caption(df, study, summary: dict, comparisons: list) -> str:
+    ok = df[df["status"] == "ok"]
+    x, group = axes(df)
+    parts = [f"{redoes(study.figure)}, with tyre set {summary.get('tyre', study.tyre)} over "
+             f"{len(df)} operating points"]
+    if x is not None and len(ok):
+        pairs = linear_pairs(ok)
+        cols = [c for c in PREFERRED if c in ok.columns] + [p[0] for p in pairs]
+        cols = list(dict.fromkeys(cols))[:3] or [c for c in ok.columns if unit_of(c) and c not in (x, group)][:1]
+        groups = ok.groupby(group, sort=False) if group else [(None, ok)]
+        for gval, g in groups:
+            where = f"at {group.split('_')[0]} = {_with_unit(gval, group)}: " if group else ""
+            texts = [t for t in (_extent(g, c, x) for c in cols) if t]
+            if texts:
+                parts.append(where + "; ".join(texts))
+        parts += [t for t in (agreement(ok, nl, lin) for nl, lin in pairs) if t]
+    failed = len(df) - len(ok)
+    parts.append(f"{failed} point(s) failed (listed below)" if failed else "every point ran")
+    for c in comparisons:
+        if c.verdict == "not computed":
+            parts.append(f"the thesis states {c.quantity} = {_fmt(c.thesis)} {c.unit} ({c.source}); "
+                         "no number of ours answers it yet")
+        else:
+            parts.append(f"{c.quantity}: thesis {_fmt(c.thesis)} {c.unit}, ours {_fmt(c.ours)} {c.unit} "
+                         f"({c.ours_label}), {100 * c.rel_dev:.1f} % apart, {c.verdict} "
+                         f"within {100 * c.rel_tol:.0f} %")
+    return ". ".join(p[0].upper() + p[1:] for p in parts) + "."

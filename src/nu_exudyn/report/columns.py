@@ -1,0 +1,72 @@
+"""Reading a study table generically: units from column names, the swept axis, linear/nonlinear pairs."""
+import re
+
+import numpy as np
+import pandas as pd
+from pandas.api.types import is_bool_dtype, is_numeric_dtype
+
+UNITS = [("_N_per_m", "N/m"), ("_kgm2", "kg m²"), ("_kmh", "km/h"), ("_mps", "m/s"), ("_hz", "Hz"),
+         ("_rad", "rad"), ("_mm", "mm"), ("_m", "m"), ("_s", "s"), ("_N", "N")]
+AXES = ("speed_kmh", "freq_hz", "speed_mps")       # in order of preference for the x-axis
+META = {"tyre", "status", "error", "periodic", "periodicity_error", "simulated_s", "steps"}
+HIGHER_HARMONIC = re.compile(r"_h([2-9]|\d\d)_")
+
+
+def unit_of(col: str) -> str:
+    for suffix, unit in UNITS:
+        if col.endswith(suffix):
+            return unit
+    return ""
+
+
+def label_of(col: str) -> str:
+    unit = unit_of(col)
+    for suffix, u in UNITS:
+        if u == unit and col.endswith(suffix):
+            col = col[: -len(suffix)]
+            break
+    return f"{col} [{unit}]" if unit else col
+
+
+def axes(df) -> tuple[str | None, str | None]:
+    """(x, group): the swept column and, for 2-D grids, the column that splits it into curves."""
+    present = [a for a in AXES if a in df.columns and df[a].nunique() > 1]
+    if not present:
+        return None, None
+    labels = [c for c in df.columns if c not in META and not is_numeric_dtype(df[c]) and 1 < df[c].nunique() <= 12]
+    return present[0], (labels + present[1:] + [None])[0]
+
+
+def linear_pairs(df) -> list[tuple[str, str]]:
+    """(nonlinear, linear) column pairs: X_linear_U beside X_nonlinear_U or X_U."""
+    out = []
+    for col in df.columns:
+        if "_linear" not in col or "_nonlinear" in col:
+            continue
+        for partner in (col.replace("_linear", "_nonlinear"), col.replace("_linear", "")):
+            if partner in df.columns and partner != col:
+                out.append((partner, col))
+                break
+    return out
+
+
+def result_columns(df, limit: int = 8) -> list[str]:
+    x, group = axes(df)
+    first = [c for c in (x, group) if c]
+    paired = [c for pair in linear_pairs(df) for c in pair]
+    rest = [c for c in df.columns if c not in META and c not in first and c not in paired
+            and not HIGHER_HARMONIC.search(c) and is_numeric_dtype(df[c]) and not is_bool_dtype(df[c])]
+    cols = first + [c for c in paired if c not in first] + rest
+    return list(dict.fromkeys(cols))[:limit]
+
+
+def sample_rows(df, n: int = 12):
+    """Evenly spaced rows (per group for 2-D grids), first and last included."""
+    _, group = axes(df)
+    parts = [g for _, g in df.groupby(group, sort=False)] if group else [df]
+    per = max(2, n // len(parts))
+    picks = []
+    for g in parts:
+        idx = np.unique(np.linspace(0, len(g) - 1, min(per, len(g))).round().astype(int))
+        picks.append(g.iloc[idx])
+    return pd.concat(picks)

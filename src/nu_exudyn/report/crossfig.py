@@ -1,0 +1,88 @@
+"""Side-by-side figures across studies: non-uniformity types on one model, one non-uniformity on
+several models, and phase combinations. Built from whatever studies share an axis and a result column."""
+import matplotlib.pyplot as plt
+
+from .columns import axes, label_of, unit_of
+from .structure import part_of
+
+X = "speed_kmh"
+Y = ("Fx_pp_N", "Fz_pp_N")
+
+
+def _label(run):
+    nu = getattr(run.study, "nonuniformity", None)
+    return f"{run.study.name} ({getattr(nu, 'label', '') or 'no label'})"
+
+
+def _curves(run):
+    """(label, ok rows) per curve: one per value of the study's group column (e.g. tyre model)."""
+    ok = run.df[run.df["status"] == "ok"]
+    _, group = axes(run.df)
+    if group is None or group == X:
+        return [(_label(run), ok)]
+    return [(f"{_label(run)}, {group} = {g}", sub) for g, sub in ok.groupby(group, sort=False)]
+
+
+def _usable(runs):
+    return [r for r in runs if X in r.df.columns and all(y in r.df.columns for y in Y)
+            and (r.df["status"] == "ok").any()]
+
+
+def overlay(runs, title):
+    fig, axs = plt.subplots(len(Y), 1, figsize=(7, 2.6 * len(Y)), sharex=True)
+    lines = []
+    curves = [c for r in runs for c in _curves(r)]
+    for ax, y in zip(axs, Y):
+        for i, (label, ok) in enumerate(curves):
+            ax.plot(ok[X], ok[y], marker="o", ms=2.5, lw=1, color=f"C{i % 10}", label=label)
+        ax.set_ylabel(label_of(y))
+        ax.ticklabel_format(axis="y", useOffset=False)
+        ax.legend(fontsize=7)
+    axs[-1].set_xlabel(label_of(X))
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    for y in Y:
+        for label, ok in curves:
+            i = ok[y].idxmax()
+            lines.append(f"{label}: largest {y.split('_N')[0]} {ok.loc[i, y]:.3g} {unit_of(y)} "
+                         f"at {ok.loc[i, X]:g} {unit_of(X)}")
+    return fig, "; ".join(lines) + "."
+
+
+def _distinct(runs, key):
+    seen, out = set(), []
+    for r in runs:
+        k = key(r)
+        if k not in seen:
+            seen.add(k)
+            out.append(r)
+    return out
+
+
+def comparison_figures(runs) -> list[dict]:
+    """[{id, title, figure, caption}] for every comparison that has at least two curves."""
+    runs = _usable(runs)
+    out = []
+    by_part = {}
+    for r in runs:
+        by_part.setdefault(part_of(r.study), []).append(r)
+    for (pid, ptitle), group in by_part.items():
+        group = _distinct(group, lambda r: repr(r.study.nonuniformity))
+        if len(group) >= 2 and pid != "phase":
+            out.append((f"nu-types-{pid}", f"Across non-uniformity types: {ptitle}", group))
+        if pid == "phase" and len(group) >= 2:
+            out.append(("phases", "Across phase combinations", group))
+    by_nu = {}
+    for r in runs:
+        by_nu.setdefault(repr(r.study.nonuniformity), []).append(r)
+    for nu, group in by_nu.items():
+        group = _distinct(group, lambda r: part_of(r.study))
+        if len(group) >= 2:
+            label = getattr(group[0].study.nonuniformity, "label", "") or "same non-uniformity"
+            out.append((f"models-{len(out)}", f"Across models: {label}", group))
+    figs = []
+    for fid, title, group in out:
+        fig, cap = overlay(group, title)
+        figs.append({"id": fid, "title": title, "figure": fig, "caption": cap,
+                     "kind": fid.split("-")[0]})
+    return figs

@@ -1,0 +1,98 @@
+"""The thesis's stated numbers (``vehicle/thesis_reference.csv``, the one reference table) beside ours.
+
+Which of our numbers answers a reference row: a study's summary key equal to the row id (or
+``ID@label``, several of ours for one of theirs) names it; COUNTERPARTS does the same for summaries
+written before that convention. Tolerances are data here: a stated "around"/"approximately" value
+gets the wider one.
+"""
+import csv
+from dataclasses import dataclass
+import math
+import re
+
+from ..paths import vehicle_dir
+
+REL_TOL = 0.05            # a plainly stated number
+REL_TOL_APPROX = 0.10     # "around", "approximately", "about"
+APPROX_WORDS = ("around", "approx", "about", "roughly")
+
+# ref id -> [(study, summary key, what our number is)]
+COUNTERPARTS = {
+    "fig4_11_peak_freq": [
+        ("frf-axle-height", "nonlinear_peak_hz_at_10mps", "nonlinear rig, 10 m/s"),
+        ("frf-axle-height", "nonlinear_peak_hz_at_40mps", "nonlinear rig, 40 m/s"),
+        ("frf-axle-height", "linear_peak_hz_at_10mps", "eq. 4.26, 10 m/s"),
+        ("frf-axle-height", "linear_peak_hz_at_40mps", "eq. 4.26, 40 m/s"),
+    ],
+}
+
+
+@dataclass(frozen=True)
+class Comparison:
+    ref_id: str
+    quantity: str
+    thesis: float
+    unit: str
+    source: str
+    note: str
+    study: str | None = None
+    ours: float | None = None
+    ours_label: str = ""
+    rel_tol: float = REL_TOL
+
+    @property
+    def verdict(self) -> str:
+        if self.ours is None or not math.isfinite(self.ours):
+            return "not computed"
+        return "agrees" if self.rel_dev <= self.rel_tol else "differs"
+
+    @property
+    def rel_dev(self) -> float:
+        return abs(self.ours - self.thesis) / abs(self.thesis) if self.thesis else abs(self.ours)
+
+
+def load_reference(path=None) -> list[dict]:
+    path = path or vehicle_dir() / "thesis_reference.csv"
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+_FIG = re.compile(r"(Figs?\.|Figures?|Tables?)\s*([A-Z0-9][0-9.,\s\-–and]*)", re.I)
+_NUM = re.compile(r"([A-Z]|\d+)\.(\d+)")
+
+
+def cited(text: str) -> set:
+    """Figure/table numbers a text cites: "Figs. 4.11-4.12" -> {"4.11", "4.12"}; "Table B.1" -> {"B.1"}."""
+    out = set()
+    for _, body in _FIG.findall(text or ""):
+        nums = _NUM.findall(body)
+        out |= {f"{c}.{n}" for c, n in nums}
+        for a, b in re.findall(r"(\S+)\s*[-–]\s*(\S+)", body):
+            ma, mb = _NUM.search(a), _NUM.search(b)
+            if ma and mb and ma.group(1) == mb.group(1):
+                out |= {f"{ma.group(1)}.{k}" for k in range(int(ma.group(2)), int(mb.group(2)) + 1)}
+    return out
+
+
+def _tolerance(row) -> float:
+    text = f"{row.get('note', '')} {row.get('quantity', '')}".lower()
+    return REL_TOL_APPROX if any(w in text for w in APPROX_WORDS) else REL_TOL
+
+
+def comparisons_for(study, summary: dict, rows: list[dict]) -> list[Comparison]:
+    """Every reference row citing this study's figures, with our number(s) where we compute one."""
+    figs = cited(study.figure)
+    out = []
+    for row in rows:
+        ours = [(k.split("@", 1)[1] if "@" in k else "", summary[k]) for k in summary
+                if k == row["id"] or k.startswith(row["id"] + "@")]
+        ours += [(label, summary[key]) for name, key, label in COUNTERPARTS.get(row["id"], [])
+                 if name == study.name and key in summary]
+        if not ours and not (figs & cited(row["source"])):
+            continue
+        base = dict(ref_id=row["id"], quantity=row["quantity"], thesis=float(row["value"]), unit=row["unit"],
+                    source=row["source"], note=row.get("note", ""), study=study.name, rel_tol=_tolerance(row))
+        if not ours:
+            out.append(Comparison(**base))
+        out += [Comparison(**base, ours=float(v), ours_label=label) for label, v in ours]
+    return out

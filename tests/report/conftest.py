@@ -1,0 +1,42 @@
+"""Fixtures of the report/pipeline tests: one quick report for the whole session, a private copy of the
+data root (NU_EXUDYN_ROOT), and a counter of simulations."""
+import shutil
+
+import pytest
+
+from nu_exudyn.cli import main
+
+ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="session")
+def quick_report(tmp_path_factory):
+    """`nu-report all --quick` once: (out folder, exit code)."""
+    base = tmp_path_factory.mktemp("quick")
+    out = base / "reports"
+    rc = main(["all", "--quick", "--jobs", "2", "--out", str(out), "--cache-dir", str(base / "cache")])
+    return out, rc
+
+
+@pytest.fixture
+def root_copy(tmp_path, monkeypatch):
+    """A copy of vehicle/ (templates linked) that the package reads through NU_EXUDYN_ROOT."""
+    root = tmp_path / "root"
+    shutil.copytree(ROOT / "vehicle", root / "vehicle")
+    (root / "templates").symlink_to(ROOT / "templates")
+    monkeypatch.setenv("NU_EXUDYN_ROOT", str(root))
+    return root
+
+
+@pytest.fixture
+def simulations(monkeypatch):
+    """Names of the studies actually simulated (not served from the cache), in order."""
+    import nu_exudyn.pipeline.runner as runner
+    seen = []
+    real = runner.run_study
+
+    def counting(study, *args, **kwargs):
+        seen.append(study.name)
+        return real(study, *args, **kwargs)
+    monkeypatch.setattr(runner, "run_study", counting)
+    return seen

@@ -1,0 +1,90 @@
+"""The result cache: a rerun with nothing changed simulates nothing; a changed parameter file reruns
+only the studies that read it; cached tables equal simulated ones."""
+from dataclasses import replace
+import os
+
+import pandas as pd
+import pytest
+
+from nu_exudyn.pipeline.cache import ResultCache, cache_key
+from nu_exudyn.pipeline.runner import run_studies
+from nu_exudyn.studies import STUDIES
+
+FEW = (20.0, 60.0)
+
+
+@pytest.fixture
+def two_studies(monkeypatch):
+    """A bias-ply study and a radial-tyre one (same runner), on two speeds each."""
+    a = replace(STUDIES["frf-runout"], name="t-bias", quick_speeds_kmh=FEW)
+    b = replace(STUDIES["frf-runout"], name="t-radial", tyre="radial_pacejka", quick_speeds_kmh=FEW)
+    monkeypatch.setitem(STUDIES, a.name, a)
+    monkeypatch.setitem(STUDIES, b.name, b)
+    return [a.name, b.name]
+
+
+def _run(names, tmp_path, **kw):
+    return run_studies(names, tmp_path / "out", True, 1, ResultCache(tmp_path / "cache"), **kw)
+
+
+def test_second_run_simulates_nothing(tmp_path, two_studies, simulations):
+    first = _run(two_studies, tmp_path)
+    assert simulations == two_studies
+    second = _run(two_studies, tmp_path)
+    assert simulations == two_studies, "the second run simulated"
+    assert all(r.cached for r in second)
+    for a, b in zip(first, second):
+        pd.testing.assert_frame_equal(a.df, b.df, check_exact=True)   # the CSV round trip loses nothing
+    _run(two_studies, tmp_path, refresh=True)            # --no-cache
+    assert simulations == two_studies * 2
+
+
+def test_touching_one_parameter_file_reruns_only_its_studies(tmp_path, root_copy, two_studies, simulations):
+    _run(two_studies, tmp_path)
+    radial = root_copy / "vehicle" / "tyres" / "radial_pacejka.toml"
+    os.utime(radial, (1, 1))                              # a new mtime alone changes nothing
+    _run(two_studies, tmp_path)
+    assert simulations == two_studies
+    radial.write_text(radial.read_text() + "\n# touched by a test\n")
+    _run(two_studies, tmp_path)
+    assert simulations == two_studies + ["t-radial"]
+    bias = root_copy / "vehicle" / "tyres" / "bias_ply.toml"
+    bias.write_text(bias.read_text() + "\n# touched too\n")
+    _run(two_studies, tmp_path)
+    assert simulations == two_studies + ["t-radial", "t-bias"]
+
+
+def test_key_covers_definition_grid_and_override(two_studies):
+    s = STUDIES["t-bias"]
+    k = cache_key(s, True)[0]
+    assert k == cache_key(s, True)[0]
+    assert k != cache_key(s, False)[0]
+    assert k != cache_key(replace(s, quick_speeds_kmh=(20.0, 61.0)), True)[0]
+    assert k != cache_key(replace(s, z0_m=2e-4), True)[0]
+    assert k != cache_key(s, True, tyre="radial_pacejka")[0]
+    parts = cache_key(s, True)[1]
+    assert {"exudyn", "nu_exudyn", "source"} <= set(parts["versions"]) and parts["solver"]
+
+
+def test_moved_checkout_keeps_its_keys(two_studies, root_copy, monkeypatch):
+    s = STUDIES["t-bias"]
+    k_copy = cache_key(s, True)[0]
+    monkeypatch.delenv("NU_EXUDYN_ROOT")
+    assert cache_key(s, True)[0] == k_copy               # same contents under another root
+
+
+def test_failed_points_are_not_cached(tmp_path, two_studies, monkeypatch):
+    import nu_exudyn.pipeline.runner as runner
+    real = runner.run_study
+    calls = []
+
+    def half_failing(study, *a, **kw):
+        calls.append(study.name)
+        df = real(study, *a, **kw)
+        df.loc[0, ["status", "error"]] = ["failed", "RuntimeError: injected"]
+        return df
+    monkeypatch.setattr(runner, "run_study", half_failing)
+    first = _run(two_studies[:1], tmp_path)
+    assert first[0].summary["failed_points"] == 1 and not first[0].failed
+    _run(two_studies[:1], tmp_path)
+    assert calls == ["t-bias", "t-bias"]
