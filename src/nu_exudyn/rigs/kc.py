@@ -1,0 +1,202 @@
+"""Kinematics & Compliance rig (thesis section 3.2, MTS method): chassis fixed, forces at the wheel pads.
+
+The chassis is welded to the ground; each wheel (brake locked, steering wheel held) carries a force at
+its contact patch and a moment about z. Every state is a static equilibrium (``SolveStatic``) about the
+design position, where the pads carry the axle's static sprung load and the strut preload balances it.
+The five tests of section 3.2, each as a pair of load cases symmetric about the design state:
+
+- bounce: equal vertical pad forces left and right;
+- roll: opposite vertical pad forces (total load constant);
+- lateral compliance: equal and opposite lateral forces at the patches, both inwards (steering stiffness
+  then drops out, as in the thesis);
+- longitudinal compliance: equal braking forces (rearwards) at both patches;
+- turning compliance: equal moments about z at both patches, steering wheel held.
+
+Conventions (see ``vehicle.corner``): toe-in and camber-out positive; wheel-centre displacements in the
+ISO frame. Rates are secant slopes over the symmetric pair, so a linear suspension gives its exact rate.
+"""
+from dataclasses import dataclass
+import math
+
+import exudyn as exu
+import numpy as np
+
+from ..params.vehicle import load_vehicle
+from ..vehicle.build import Builder
+from ..vehicle.corner import wheel_attitude
+from ..vehicle.mcpherson import McPhersonAxle
+from ..vehicle.strut import LEFT, RIGHT
+
+G = 9.81
+AXLES = {"front": McPhersonAxle}
+TESTS = ("bounce", "roll", "lateral", "longitudinal", "turning")
+
+
+def static_settings() -> exu.SimulationSettings:
+    """Fresh, quiet static-solver settings. System-wide differentiation puts the anti-roll coupling
+    (one strut's force depends on the other's length) into the Jacobian."""
+    ss = exu.SimulationSettings()
+    st = ss.staticSolver
+    st.verboseMode = 0
+    st.useLoadFactor = False          # the strut preload is not ramped, so neither are the pad loads
+    st.newton.relativeTolerance = 1e-10
+    st.newton.absoluteTolerance = 1e-12
+    st.newton.maxIterations = 50
+    st.newton.numericalDifferentiation.doSystemWideDifferentiation = True
+    ss.solution.file.write = False
+    return ss
+
+
+@dataclass(frozen=True)
+class KCLoads:
+    """Test sizes: each test is solved at +step and -step about the design state."""
+
+    vertical_N: float = 200.0
+    lateral_N: float = 1000.0
+    longitudinal_N: float = 1000.0
+    moment_Nm: float = 500.0
+
+
+class KCRig:
+    """One axle of the vehicle on the K&C rig."""
+
+    def __init__(self, vehicle=None, axle="front", case="unloaded"):
+        if axle not in AXLES:
+            raise ValueError(f"unknown axle {axle!r}; known: {', '.join(AXLES)}")
+        self.vehicle = vehicle if vehicle is not None else load_vehicle()
+        self.axle_name = axle
+        self.SC = exu.SystemContainer()
+        self.mbs = self.SC.AddSystem()
+        self.builder = Builder(self.mbs)
+        self.axle = AXLES[axle](self.builder, self.builder.ground, self.vehicle)
+        self.corners = self.axle.corners
+        b = self.builder
+        self.pad = {s: b.force(c.wheel, c.contact_point) for s, c in self.corners.items()}
+        self.moment = {s: b.torque(c.wheel) for s, c in self.corners.items()}
+        self.static_load_N = self._static_sprung_load(case)
+        self.mbs.Assemble()
+        self.ss = static_settings()
+        self._calibrate_preload()
+        self.design = self.solve()
+
+    def _static_sprung_load(self, case) -> float:
+        """Pad force at the design position: the axle's mean corner mass less the unsprung mass, times g
+        (the rig has no gravity; the unsprung weight goes straight to the pad in the car)."""
+        m = self.vehicle.mass_case(case)
+        cm = m.corner_masses_kg
+        if self.axle_name == "front":
+            return G * (0.5 * (cm["fl"] + cm["fr"]) - m.unsprung_mass_front_kg)
+        return G * (0.5 * (cm["rl"] + cm["rr"]) - m.unsprung_mass_rear_kg)
+
+    def degrees_of_freedom(self) -> dict:
+        return exu.solver.ComputeSystemDegreeOfFreedom(self.mbs, simulationSettings=self.ss)
+
+    # ---- solving ----
+    def solve(self, force=None, moment=None) -> dict:
+        """Static equilibrium under extra pad forces {side: (Fx, Fy, Fz)} [N] and moments {side: Mz} [N m]
+        on top of the static load; returns the measures per side (see :meth:`measure`)."""
+        force = force or {}
+        moment = moment or {}
+        for s in (LEFT, RIGHT):
+            fx, fy, fz = force.get(s, (0.0, 0.0, 0.0))
+            self.mbs.SetLoadParameter(self.pad[s], "loadVector", [fx, fy, self.static_load_N + fz])
+            self.mbs.SetLoadParameter(self.moment[s], "loadVector", [0.0, 0.0, moment.get(s, 0.0)])
+        if not self.mbs.SolveStatic(self.ss):
+            raise RuntimeError(f"K&C {self.axle_name}: static solve failed for pad loads {force}, {moment}")
+        return self.measure()
+
+    def measure(self) -> dict:
+        b = self.builder
+        out = {}
+        for s, c in self.corners.items():
+            d = b.position(c.hub, c.wheel_centre) - c.wheel_centre
+            att = wheel_attitude(b, c)
+            out[s] = {"x_m": d[0], "y_m": d[1], "z_m": d[2], "toe_in_rad": att["toe_in_rad"],
+                      "camber_rad": att["camber_rad"], "steer_rad": att["steer_rad"],
+                      "strut_extension_m": self.axle.struts.extension_m(s)}
+        return out
+
+    def _calibrate_preload(self):
+        """Strut preload that holds the wheel at the design height under the static pad load.
+
+        A small load without preload gives the motion ratio ds/dz and the wheel rate; the preload follows
+        from virtual work (pad load x wheel travel = strut force x strut travel) and one Newton-like
+        correction takes up what the bushing and the geometry change."""
+        struts = self.axle.struts
+        probe = 0.05 * self.static_load_N
+        saved = self.static_load_N
+        self.static_load_N = probe
+        m = self.solve()
+        self.static_load_N = saved
+        z = 0.5 * (m[LEFT]["z_m"] + m[RIGHT]["z_m"])
+        s = -0.5 * (m[LEFT]["strut_extension_m"] + m[RIGHT]["strut_extension_m"])
+        ratio, wheel_rate = s / z, probe / z
+        for side in (LEFT, RIGHT):
+            struts.preload_N[side] = saved / ratio
+        for _ in range(3):
+            m = self.solve()
+            z = 0.5 * (m[LEFT]["z_m"] + m[RIGHT]["z_m"])
+            if abs(z) < 1e-7:
+                break
+            for side in (LEFT, RIGHT):
+                struts.preload_N[side] += wheel_rate * z / ratio
+
+    # ---- the five tests ----
+    def pair(self, test, step):
+        """The load cases (+step, -step) of one test."""
+        if test == "bounce":
+            f = lambda a: ({LEFT: (0, 0, a), RIGHT: (0, 0, a)}, {})
+        elif test == "roll":
+            f = lambda a: ({LEFT: (0, 0, a), RIGHT: (0, 0, -a)}, {})
+        elif test == "lateral":      # inwards on both sides
+            f = lambda a: ({LEFT: (0, -a, 0), RIGHT: (0, a, 0)}, {})
+        elif test == "longitudinal":  # braking: rearwards at both patches
+            f = lambda a: ({LEFT: (-a, 0, 0), RIGHT: (-a, 0, 0)}, {})
+        elif test == "turning":       # same direction on both wheels
+            f = lambda a: ({}, {LEFT: a, RIGHT: a})
+        else:
+            raise ValueError(f"unknown K&C test {test!r}; known: {', '.join(TESTS)}")
+        return f(step), f(-step)
+
+    def rates(self, loads: KCLoads = KCLoads()) -> list:
+        """The Table 3.1/3.2 quantities: (test, quantity, value, unit) rows."""
+        rows = []
+
+        def run(test, step):
+            (fp, mp), (fm, mm) = self.pair(test, step)
+            return self.solve(fp, mp), self.solve(fm, mm)
+
+        def mean(p, m, key, sign=(1, 1)):
+            """(p - m) averaged over the sides, side-sign weighted."""
+            return 0.5 * sum(sg * (p[s][key] - m[s][key]) for s, sg in zip((LEFT, RIGHT), sign))
+
+        p, m = run("bounce", loads.vertical_N)
+        rows.append(("bounce", "bounce stiffness", 2 * loads.vertical_N / mean(p, m, "z_m") / 1e3, "N/mm"))
+        p, m = run("roll", loads.vertical_N)
+        rows.append(("roll", "roll stiffness", 2 * loads.vertical_N / mean(p, m, "z_m", (1, -1)) / 1e3, "N/mm"))
+        F = loads.lateral_N
+        p, m = run("lateral", F)
+        inward = mean(p, m, "y_m", (-1, 1))           # inward wheel-centre motion per 2F
+        rows.append(("lateral", "lateral stiffness", 2 * F / inward / 1e6, "kN/mm"))
+        rows.append(("lateral", "toe-out per lateral force", -math.degrees(mean(p, m, "toe_in_rad")) / (2 * F / 1e3),
+                     "deg/kN"))
+        F = loads.longitudinal_N
+        p, m = run("longitudinal", F)
+        rows.append(("longitudinal", "longitudinal stiffness", 2 * F / -mean(p, m, "x_m") / 1e6, "kN/mm"))
+        rows.append(("longitudinal", "toe-in per braking force", math.degrees(mean(p, m, "toe_in_rad")) / (2 * F / 1e3),
+                     "deg/kN"))
+        M = loads.moment_Nm
+        p, m = run("turning", M)
+        rows.append(("turning", "steering compliance under Mz", math.degrees(mean(p, m, "steer_rad")) / (2 * M / 1e3),
+                     "deg/kNm"))
+        return rows
+
+    def curve(self, test, steps) -> list:
+        """K&C curves (Figs. 3.9, 3.10): per load step the left wheel's measures (x, y, z, toe, camber)."""
+        out = []
+        for a in steps:
+            (f, mz), _ = self.pair(test, a)
+            r = self.solve(f, mz)[LEFT]
+            d = self.design[LEFT]
+            out.append({"test": test, "load": a, **{k: r[k] - d[k] for k in r}})
+        return out

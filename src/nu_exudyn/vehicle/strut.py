@@ -1,0 +1,54 @@
+"""Spring, lookup-table damper and anti-roll coupling of an axle's two struts (sections 3.2, 3.3).
+
+Each strut is one Exudyn spring-damper along its axis whose tension is computed here:
+``k (L - L0) + damper(dL/dt) - preload + k_arb/2 ((L - L0) - (L_other - L0_other))``.
+The anti-roll term is the thesis's "stiffness multiplied with the difference in the movement of the left
+and right strut", read as documented in ``vehicle/bmw_e39.toml`` (energy k_arb (s_L - s_R)^2 / 4). The
+other strut's length is read from the system, so the coupling is not in the element Jacobian: static
+solves use system-wide numerical differentiation (see ``rigs.kc.static_settings``).
+A strut is measured along a line through two points that stay on its axis (McPherson: the top mount and
+the hub's strut point), so the length change is the strut travel whatever the chassis does.
+"""
+import exudyn as exu
+import numpy as np
+
+LEFT, RIGHT = 1, -1
+
+
+class StrutPair:
+    def __init__(self, mbs, spring_rate_N_per_m, arb_rate_N_per_m, damper=None):
+        self.mbs = mbs
+        self.k = float(spring_rate_N_per_m)
+        self.k_arb = float(arb_rate_N_per_m)
+        self.damper = damper
+        self.preload_N = {LEFT: 0.0, RIGHT: 0.0}     # compressive spring force at the design position
+        self.connector = {}
+        self.length0_m = {}
+        self._markers = {}
+
+    def add(self, builder, side, b0, p0, b1, p1):
+        """Create the strut of ``side`` between body points p0 (chassis side) and p1 (wheel side)."""
+        c = builder.spring_damper(b0, p0, b1, p1, force_function=self._tension(side))
+        self.connector[side] = c
+        self._markers[side] = self.mbs.GetObject(c)["markerNumbers"]
+        self.length0_m[side] = float(self.mbs.GetObjectParameter(c, "referenceLength"))
+        return c
+
+    def extension_m(self, side) -> float:
+        """Current strut extension L - L0 [m] (negative = compressed, bump)."""
+        # from the marker positions: the connector's own output would call its user function (and so
+        # this one again)
+        m0, m1 = self._markers[side]
+        pos = exu.OutputVariableType.Position
+        d = np.array(self.mbs.GetMarkerOutput(m1, pos)) - np.array(self.mbs.GetMarkerOutput(m0, pos))
+        return float(np.linalg.norm(d)) - self.length0_m[side]
+
+    def _tension(self, side):
+        def tension(dL, dL_t):
+            f = self.k * dL - self.preload_N[side]
+            if self.damper is not None:
+                f += self.damper.force(dL_t)
+            if self.k_arb and -side in self.connector:
+                f += 0.5 * self.k_arb * (dL - self.extension_m(-side))
+            return f
+        return tension
