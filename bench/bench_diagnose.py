@@ -1,0 +1,86 @@
+"""Time one diagnosis of 8 speeds x 2 revolutions x 360 samples, Exudyn confirmation included.
+
+The measured file is made here by the Exudyn fixed-axle rig itself (a timing case, not a correctness
+check — the tests use an independent truth model): runout 0.8 mm plus a hidden stiffness variation, so
+that both the baseline and the extended model are re-simulated at every speed, with sensor noise.
+The diagnosis runs through the command line entry (read, validate, fit, judge, Exudyn, figures, HTML,
+JSON), once in this process and once as a fresh ``python -m`` process (imports included).
+Usage: python bench/bench_diagnose.py [--tyre NAME] [--repeat N]
+"""
+import argparse
+import csv
+import json
+import math
+from pathlib import Path
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from nu_exudyn import ContactLaw, Nonuniformity, load_tyre
+from nu_exudyn.diagnose.cli import main
+from nu_exudyn.diagnose.confirm import absolute_revolutions
+from nu_exudyn.rigs.fixed_axle import FixedAxleRig
+
+SPEEDS_KMH = (10, 30, 50, 70, 90, 110, 130, 150)
+N_REV, N_PER_REV = 2, 360
+LIMIT_S = 60.0
+
+
+def make_file(path: Path, tyre_name: str, seed: int = 0):
+    tyre = load_tyre(tyre_name)
+    nu = Nonuniformity.first_harmonic_runout(0.8e-3, 0.3) + Nonuniformity.stiffness_variation(2.0e4, 1.0)
+    law = ContactLaw(tyre, nu)
+    rng = np.random.default_rng(seed)
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["speed_kmh", "angle_deg", "Fx_N", "Fz_N"])
+        for v in SPEEDS_KMH:
+            rig = FixedAxleRig(law, tyre.Iw_nonuniformity_kgm2, v / 3.6)
+            x0, settle, Om = rig.start()
+            T = 2 * math.pi / Om
+            res = rig.run(settle + (N_REV + 1.05) * T, x0, T)
+            states = {k: absolute_revolutions(res["phi"], res[k], N_REV) for k in rig.state_channels}
+            # resample onto 360 angles a revolution
+            states = {k: x[:, ::2] for k, x in states.items()}
+            fx, fz = (f.ravel() for f in rig.rim_forces(states))
+            fx = fx + 2.0 * rng.standard_normal(fx.size)
+            fz = fz + 4.0 * rng.standard_normal(fz.size)
+            for i, (a, x, z) in enumerate(zip(np.tile(np.arange(N_PER_REV), N_REV), fx, fz)):
+                w.writerow([v, a, f"{x:.3f}", f"{z:.3f}"])
+
+
+def main_bench():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tyre", default="bias_ply")
+    ap.add_argument("--repeat", type=int, default=1)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        data = Path(tmp) / "measured.csv"
+        make_file(data, args.tyre)
+        rows = sum(1 for _ in open(data)) - 1
+        print(f"file: {len(SPEEDS_KMH)} speeds x {N_REV} revolutions x {N_PER_REV} samples = {rows} rows, tyre {args.tyre}")
+        walls = []
+        for k in range(args.repeat):
+            t0 = time.perf_counter()
+            assert main([str(data), "--tyre", args.tyre, "--out", str(Path(tmp) / f"out{k}")]) == 0
+            walls.append(time.perf_counter() - t0)
+        d = json.loads((Path(tmp) / "out0" / "diagnosis.json").read_text())
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "nu_exudyn.diagnose.cli", str(data), "--tyre", args.tyre,
+                               "--out", str(Path(tmp) / "outp")], capture_output=True, text=True)
+        fresh = time.perf_counter() - t0
+        if proc.returncode != 0:
+            sys.exit(proc.stderr)
+    print(f"cause {d['cause']}, fx_residual_reduction {d['gain']['fx_residual_reduction']:.3f} "
+          f"(verified by {d['gain']['verified_by']}), Exudyn steps {d['exudyn']['steps']}")
+    print(f"in process:   best {min(walls):.2f} s of {len(walls)} (diagnose core {d['wall_s']:.2f} s, "
+          f"the rest figures + HTML + JSON)")
+    print(f"fresh process: {fresh:.2f} s (imports included)")
+    print(f"limit {LIMIT_S:.0f} s: {'met' if max(max(walls), fresh) < LIMIT_S else 'MISSED'}")
+
+
+if __name__ == "__main__":
+    main_bench()

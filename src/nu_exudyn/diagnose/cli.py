@@ -1,0 +1,63 @@
+"""``nu-report diagnose DATA.csv --tyre NAME [--out DIR]``: the command-line entry of the diagnosis.
+
+``add_subcommand(subparsers)`` adds the subcommand to an argparse subparsers object and ``run(args)``
+executes it: exit 0 ok, 1 a simulation failed, 2 bad input (one line on stderr naming file and field,
+nothing written). ``python -m nu_exudyn.diagnose.cli DATA.csv --tyre NAME`` runs it standalone.
+"""
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import InputError
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+DEFAULT_OUT = Path("reports") / "diagnosis"
+
+
+def _configure(p: argparse.ArgumentParser):
+    p.add_argument("data", type=Path, metavar="DATA.csv",
+                   help="measured fixed-axle uniformity run: speed_kmh,angle_deg,Fx_N,Fz_N")
+    p.add_argument("--tyre", required=True, help="tyre set name (vehicle/tyres/NAME.toml) or path to a .toml")
+    p.add_argument("--out", type=Path, default=DEFAULT_OUT,
+                   help=f"folder for diagnosis.json and diagnosis.html (default: {DEFAULT_OUT})")
+    p.set_defaults(command="diagnose")
+
+
+def add_subcommand(subparsers):
+    """Add ``diagnose`` to an argparse subparsers object; returns the new parser."""
+    p = subparsers.add_parser("diagnose", help="name the cause of measured force variations and measure the gain")
+    _configure(p)
+    return p
+
+
+def run(args) -> int:
+    from .diagnosis import diagnose
+    from .report import write_outputs
+    try:
+        d = diagnose(args.data, args.tyre)
+        paths = write_outputs(d, args.out)
+    except InputError as exc:
+        print(f"nu-report: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except RuntimeError as exc:
+        print(f"nu-report: diagnose failed: {exc}", file=sys.stderr)
+        return EXIT_FAILED
+    s = d.summary
+    print(f"diagnose: cause {s['cause']}, held-out Fx residual -{100 * s['gain']['fx_residual_reduction']:.0f} % "
+          f"(Exudyn), {s['wall_s']:.1f} s -> {paths['diagnosis.json']}, {paths['diagnosis.html']}")
+    return EXIT_OK
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+
+def main(argv=None) -> int:
+    p = _Parser(prog="nu-report diagnose", description=__doc__.splitlines()[0])
+    _configure(p)
+    return run(p.parse_args(argv))
+
+
+if __name__ == "__main__":
+    sys.exit(main())
