@@ -284,14 +284,14 @@ def test_relaxation_lengths_hand_computed(tyre, p, tmp_path):
     R0, F0 = p["UNLOADED_RADIUS"], fz0p(p)
     Fz, gamma = 5100.0, 0.02
     d = dfz(p, Fz)
-    sk = Fz * (p["PTX1"] + p["PTX2"] * d) * math.exp(-p["PTX3"] * d) * R0 / F0 * p["LSGKP"]
+    sk = Fz * (p["PTX1"] + p["PTX2"] * d) * math.exp(-p["PTX3"] * d) * R0 / p["FNOMIN"] * p["LSGKP"]
     sa = p["PTY1"] * math.sin(2 * math.atan(Fz / (p["PTY2"] * F0))) * (1 - p["PKY3"] * abs(gamma)) \
         * R0 * p["LFZO"] * p["LSGAL"]
     assert tyre.relaxation_lengths(Fz, gamma) == pytest.approx((sk, sa), rel=1e-12)
     # a file without PTX/PTY: the documented defaults, one unloaded radius at nominal load
     text = "\n".join(line for line in TIR_TEXT.splitlines() if not line.startswith(("PTX", "PTY")))
     bare = tyre_from_text(tmp_path, text + "\n", "bare.tir")
-    assert bare.relaxation_lengths(F0) == pytest.approx((R0, R0 * p["LFZO"]), rel=1e-12)
+    assert bare.relaxation_lengths(F0) == pytest.approx((R0 * p["LFZO"], R0 * p["LFZO"]), rel=1e-12)
     assert tyre.relaxation_lengths(0.0) == (SIGMA_FLOOR_M, SIGMA_FLOOR_M)
 
 

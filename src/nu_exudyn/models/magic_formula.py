@@ -32,7 +32,7 @@ MF-Tyre 5.2 form of ADAMS PAC2002; Fz0' = FNOMIN*LFZO, dfz = (Fz - Fz0')/Fz0')
   arm s = R0 (SSZ1 + SSZ2 Fy/Fz0' + (SSZ3 + SSZ4 dfz) gamma) LS.
 * Overturning moment Mx = R0 Fz (QSX1 LVMX - QSX2 gamma + QSX3 Fy/Fz0') LMX and rolling resistance
   My = -sgn(Vx) R0 Fz (QSY1 + QSY2 Fx/FNOMIN + QSY3 |Vx/LONGVL| + QSY4 (Vx/LONGVL)^4) LMY.
-* Relaxation lengths sigma_kappa = Fz (PTX1 + PTX2 dfz) exp(-PTX3 dfz) (R0/Fz0') LSGKP and
+* Relaxation lengths sigma_kappa = Fz (PTX1 + PTX2 dfz) exp(-PTX3 dfz) (R0/FNOMIN) LSGKP and
   sigma_alpha = PTY1 sin(2 atan(Fz/(PTY2 Fz0'))) (1 - PKY3 |gamma_y|) R0 LFZO LSGAL, and the first-order
   lag of the slips along the travelled distance: d kappa'/dt = |Vx| (kappa - kappa')/sigma_kappa,
   d alpha'/dt = |Vx| (alpha - alpha')/sigma_alpha (:meth:`MagicFormulaTyre.slip_rates`); evaluating
@@ -53,9 +53,10 @@ Left out
   the low-speed damping of VXLOW, reverse running (Vx < 0: slips and forces are not mirrored).
 
 Where implementations of "PAC2002" differ, this one follows Pacejka's book / the ADAMS equations:
-muy has (1 - PDY3 gamma_y^2), Ky is scaled by LKY, sigma_kappa has exp(-PTX3 dfz), the equivalent
-slip angles take sgn of alpha_t/alpha_r (here dropped: t and Mzr are even in them). Project Chrono's
-ChPac02Tire, for one, uses (1 + PDY3 gamma^2), LMUY in Ky and exp(+PTX3 dfz).
+muy has (1 - PDY3 gamma_y^2), Ky is scaled by LKY, sigma_kappa has exp(-PTX3 dfz) and R0/FNOMIN
+(the MF-Tyre 5.2 equation manual, as several open implementations quote it), the equivalent slip
+angles take sgn of alpha_t/alpha_r (here dropped: t and Mzr are even in them). Project Chrono's
+ChPac02Tire, for one, uses (1 + PDY3 gamma^2), LMUY in Ky and exp(+PTX3 dfz) with R0/Fz0'.
 
 Defaults for coefficients a PAC2002 file may omit (``Sedan_Pac02Tire.tir`` omits all but the P and Q
 pure-slip sets and PTX/PTY)
@@ -67,8 +68,8 @@ pure-slip sets and PTX/PTY)
   REX2, RBY3, REY1, REY2, RHY1, RHY2) and the kappa-induced side force (RVY1-RVY6) 0, so that combining
   only reduces the forces and keeps the symmetry of the pure-slip curves. With all R.. = 0 instead,
   G_xa = G_yk = 1: no combined-slip reduction at all, which a vehicle model must not have.
-* Relaxation (each absent one): PTX1 = 1, PTX2 = PTX3 = 0 (sigma_kappa = R0 Fz/Fz0') and PTY1 = 1.25,
-  PTY2 = 2 (sigma_alpha = R0 LFZO at Fz = Fz0'): about one unloaded radius at nominal load.
+* Relaxation (each absent one): PTX1 = 1, PTX2 = PTX3 = 0 (sigma_kappa = R0 Fz/FNOMIN) and PTY1 = 1.25,
+  PTY2 = 2 (sigma_alpha = R0 LFZO at Fz = Fz0'): both R0 LFZO at the scaled nominal load.
 * LONGVL = 16.7 m/s (only scales the QSY3/QSY4 speed terms).
 Missing pure-slip coefficients (the REQUIRED list) are an InputError naming the file and the key.
 """
@@ -263,7 +264,8 @@ def _moments(m, c, Fx, Fy, gamma, Fz, Vx):
 
 def _sigmas(m, c, Fz, gamma):
     dfz = (Fz - c.Fz0p) / c.Fz0p
-    sk = Fz * (c.PTX1 + c.PTX2 * dfz) * m.exp(-c.PTX3 * dfz) * (c.R0 / c.Fz0p) * c.LSGKP
+    # R0/FNOMIN, not R0/Fz0': so the MF-Tyre 5.2 equation manual normalises sigma_kappa
+    sk = Fz * (c.PTX1 + c.PTX2 * dfz) * m.exp(-c.PTX3 * dfz) * (c.R0 / c.FNOMIN) * c.LSGKP
     sa = (c.PTY1 * m.sin(2.0 * m.atan(Fz / (c.PTY2 * c.Fz0p))) * (1.0 - c.PKY3 * m.abs(gamma * c.LGAY))
           * c.R0 * c.LFZO * c.LSGAL)
     floor = SIGMA_FLOOR_M
