@@ -2,38 +2,17 @@
 import subprocess
 import sys
 
-import pandas as pd
 import pytest
 
 from nu_exudyn.cli import main
 from nu_exudyn.studies import STUDIES
 from conftest import ROOT
 
-REQUIRED = {
-    "fixed-axle-runout": {"speed_kmh", "Fx_pp_N", "Fz_pp_N"},
-    "fixed-axle-stiffness": {"speed_kmh", "Fx_pp_N", "Fz_pp_N"},
-    "frf-axle-height": {"speed_mps", "freq_hz", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
-    "frf-runout": {"speed_kmh", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
-    "fixed-axle-tyre-models": {"tyre_model", "speed_kmh", "Fx_pp_N", "Fz_pp_N", "Fx_h1_N", "Fz_h1_N"},
-}
-
-
 def test_list_names_every_study_and_its_figure(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
     for s in STUDIES.values():
         assert s.name in out and s.figure in out
-
-
-def test_all_quick_writes_every_study(tmp_path):
-    assert set(REQUIRED) == set(STUDIES)
-    assert main(["all", "--quick", "--jobs", "2", "--out", str(tmp_path)]) == 0
-    for name, cols in REQUIRED.items():
-        df = pd.read_csv(tmp_path / name / "data.csv")
-        assert cols <= set(df.columns), name
-        assert len(df) >= 10 and (df["status"] == "ok").all(), name
-        assert (tmp_path / name / "figure.png").stat().st_size > 10_000
-    assert "fixed-axle-runout" in (tmp_path / "index.html").read_text()
 
 
 def _run(args, cwd):

@@ -30,3 +30,44 @@ def fixed_axle_tyre_models(df, study, summary):
 
 
 FIGURES = {"fixed_axle_tyre_models": fixed_axle_tyre_models}
+
+
+def chapter5(df, study, summary):
+    """Thesis-style amplitude against speed: a column per vehicle model, rows Fx and Fz at the joint."""
+    models = list(dict.fromkeys(df["model"]))
+    fig, axes = plt.subplots(2, len(models), figsize=(4.2 * len(models), 6), sharex=True, squeeze=False)
+    ok = _ok(df)
+    line = {"single_point": "-", "rigid_ring": "--"}
+    variants = list(dict.fromkeys(zip(df["nonuniformity"], df["phase_rad"].fillna(-1.0))))
+    for col, model in enumerate(models):
+        sub = ok[ok["model"] == model]
+        for k, (name, phase) in enumerate(variants):
+            label_nu = name if phase < 0 else f"{name}, theta = {phase / 3.141592653589793:.2g} pi"
+            for tm, part in sub[(sub["nonuniformity"] == name) & (sub["phase_rad"].fillna(-1.0) == phase)].groupby("tyre_model"):
+                for row, key in enumerate(("Fx_amp_N", "Fz_amp_N")):
+                    axes[row, col].plot(part["speed_kmh"], part[key], ls=line.get(tm, ":"), color=f"C{k}",
+                                        marker=".", ms=3, label=f"{label_nu} ({tm})")
+        for tm in study.tyre_models:
+            for label in ("bounce", "wheel_hop"):
+                v = summary.get(f"quarter_car_{tm}_{label}_speed_kmh")
+                if v is not None and tm == study.tyre_models[0]:
+                    for row in (0, 1):
+                        axes[row, col].axvline(v, color="grey", lw=0.7, ls=":")
+                    axes[1, col].text(v, 0, f" {label.replace('_', ' ')} {v:.0f} km/h", rotation=90,
+                                      fontsize=7, color="grey", va="bottom")
+        axes[0, col].set_title(model.replace("_", " "), fontsize=9)
+        axes[0, col].set_ylabel("Fx amplitude at the wheel-hub joint [N]")
+        axes[1, col].set_ylabel("Fz amplitude at the wheel-hub joint [N]")
+        axes[1, col].set_xlabel("forward speed V [km/h]")
+        for row in (0, 1):
+            axes[row, col].set_ylim(bottom=0)
+        _failed_note(axes[1, col], df[df["model"] == model])
+    axes[0, 0].legend(fontsize=6)
+    fig.suptitle(f"{study.title} (redoes thesis {study.figure}; amplitude = half peak-to-peak;\n"
+                 "solid single-point tyre, dashed rigid ring; dotted: quarter-car bounce and wheel-hop speeds)",
+                 fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+FIGURES["chapter5"] = chapter5

@@ -27,7 +27,8 @@ class SolverSettings:
 
     relative_tolerance: float = 1e-7
     absolute_tolerance: float = 1e-10
-    steps_per_period_max: float = 100.0   # cap on the step: a period of excitation / this
+    steps_per_period_max: float = 50.0    # cap on the step: a period of excitation / this (states are
+                                          # resampled, so this only needs to resolve the motion)
     max_step_s: float = 1e-3              # and never more than this (resolves the ~50 Hz wheel mode)
 
     def as_dict(self):
@@ -93,6 +94,14 @@ class FixedAxleRig:
                   "final_state": [float(phi[-1]), float(Om[-1]), float(u[-1])]})
 
     state_channels = ("phi", "Omega", "u", "r")
+    output_units = {"Fx": "N", "Fz": "N"}
+
+    def output_channels(self, states: dict) -> dict:
+        return dict(zip(("Fx", "Fz"), self.rim_forces(states)))
+
+    def contact_fz(self, states: dict):
+        """Road-on-tyre radial force (no unbalance): zero where the tyre has left the road."""
+        return self.law.evaluate(states["phi"], states["Omega"], self.V, states["r"], states["u"])["Fz_N"]
 
     def rim_forces(self, states: dict):
         """Forces on the rim from state arrays: the contact forces plus the unbalance's centrifugal force
@@ -154,7 +163,15 @@ def steady_rolling(law: ContactLaw, Iw_kgm2: float, speed_mps: float,
     """
     if not speed_mps > 0:
         raise ValueError(f"speed must be > 0 m/s, got {speed_mps}")
-    rig = make_rig(law, Iw_kgm2, speed_mps, tyre_model, solver)
+    return steady_state(make_rig(law, Iw_kgm2, speed_mps, tyre_model, solver), n_rev)
+
+
+def steady_state(rig, n_rev: int = 2) -> dict:
+    """Run any rig (start / run / state_channels / rim_forces) until two revolutions repeat.
+
+    Returns the peak-to-peak, mean and harmonics of every force channel ``rig.rim_forces`` gives over
+    the last revolution, the periodicity error, simulated time and steps.
+    """
     x0, settle, Omega0 = rig.start()
     T = 2 * math.pi / Omega0
     t_run = settle + (n_rev + 0.05) * T
@@ -166,20 +183,22 @@ def steady_rolling(law: ContactLaw, Iw_kgm2: float, speed_mps: float,
         # resample the smooth states by angle and evaluate forces there: a narrow profile peak is then
         # exact at every grid angle instead of being cut by interpolating forces between solver steps
         states = {k: revolutions(res["phi"], res[k], n_rev) for k in rig.state_channels}
-        revs = dict(zip(("Fx", "Fz"), rig.rim_forces(states)))
-        err = max(periodicity_error(revs[k], FORCE_FLOOR_N) for k in revs)
+        revs = rig.output_channels(states)
+        err = max(periodicity_error(revs[k], FORCE_FLOOR_N) for k in ("Fx", "Fz"))
         if err <= PERIODIC_TOL:
             break
         x0 = res.meta["final_state"]
         t_run *= 2
-    out = {"Fx_pp_N": peak_to_peak(revs["Fx"]), "Fz_pp_N": peak_to_peak(revs["Fz"]),
-           "Fz_mean_N": float(revs["Fz"][-1].mean()), "Fx_mean_N": float(revs["Fx"][-1].mean())}
-    for k in ("Fx", "Fz"):
+    out = {}
+    for k, unit in rig.output_units.items():
+        out[f"{k}_pp_{unit}"] = peak_to_peak(revs[k])
+        out[f"{k}_mean_{unit}"] = float(revs[k][-1].mean())
         for n, (amp, ph) in harmonics(revs[k], ORDERS).items():
-            out[f"{k}_h{n}_N"] = amp
+            out[f"{k}_h{n}_{unit}"] = amp
             out[f"{k}_h{n}_phase_rad"] = ph
-    out.update({"periodicity_error": err, "periodic": err <= PERIODIC_TOL,
-                "simulated_s": sim_time, "steps": steps})
+    fz_min = float(np.min(rig.contact_fz(states)[-1]))
+    out.update({"periodicity_error": err, "periodic": err <= PERIODIC_TOL, "contact_Fz_min_N": fz_min,
+                "lift_off": fz_min <= 0.0, "simulated_s": sim_time, "steps": steps})
     return out
 
 

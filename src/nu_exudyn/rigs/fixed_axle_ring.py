@@ -128,6 +128,14 @@ class RingFixedAxleRig:
                   "final_state": [float(x) for x in final]})
 
     state_channels = ("phi", "Omega", "u", "x_ring", "z_ring", "xd_ring", "zd_ring")
+    output_units = {"Fx": "N", "Fz": "N"}
+
+    def output_channels(self, states: dict) -> dict:
+        return dict(zip(("Fx", "Fz"), self.rim_forces(states)))
+
+    def contact_fz(self, states: dict):
+        return self.law.evaluate(states["phi"], states["Omega"], self.V + states["xd_ring"],
+                                 self.r_axle + states["z_ring"], states["u"])["Fz_N"]
 
     def rim_forces(self, states: dict):
         """Forces on the rim (what the axle measures): the sidewall spring and damper forces."""

@@ -31,6 +31,9 @@ class Study:
     quick_freqs_hz: tuple = ()
     z0_m: float = 1e-4                      # frf_axle_height: axle-height amplitude
     tyre_models: tuple = ("single_point",)  # tyre bodies compared (models.tyre_body.TYRE_MODELS)
+    models: tuple = ()                      # chapter 5: vehicle models compared (fixed_axle, quarter_car, ...)
+    nonuniformity_names: tuple = ()         # chapter 5: names from vehicle/nonuniformity/catalogue.toml
+    phases_rad: tuple = (None,)             # chapter 5: stiffness-variation phases theta (None: as catalogued)
 
     def grid(self, quick: bool):
         if self.kind == "frf_axle_height":
@@ -39,6 +42,9 @@ class Study:
         speeds = list(self.quick_speeds_kmh if quick else self.speeds_kmh)
         if self.kind == "fixed_axle_tyre_models":
             return [(m, v) for m in self.tyre_models for v in speeds]
+        if self.kind == "chapter5":
+            return [(model, tm, name, ph, v) for model in self.models for tm in self.tyre_models
+                    for name in self.nonuniformity_names for ph in self.phases_rad for v in speeds]
         return speeds
 
     def parameter_files(self, tyre=None) -> tuple:
@@ -47,10 +53,37 @@ class Study:
         ``tyre`` is the override the runner was given. A study that reads more (vehicle data, a
         measured profile) must list those files here too, or editing them would not rerun it.
         """
-        return (resolve_tyre_path(tyre or self.tyre),)
+        files = [resolve_tyre_path(tyre or self.tyre)]
+        if self.nonuniformity_names:
+            from ..params.nonuniformity_data import catalogue, catalogue_dir
+            files.append(catalogue_dir() / "catalogue.toml")
+            cat = catalogue()
+            for name in {p.strip() for n in self.nonuniformity_names for p in n.split("+")}:
+                if "file" in cat.get(name, {}):
+                    files.append(catalogue_dir() / cat[name]["file"])
+        if "quarter_car" in self.models:
+            from ..paths import vehicle_dir
+            import tomllib
+            qc = vehicle_dir() / "quarter_car.toml"
+            files.append(qc)
+            damper = tomllib.loads(qc.read_text()).get("values", {}).get("damper")
+            if isinstance(damper, str):
+                files.append(vehicle_dir() / "dampers" / f"{damper}.csv")
+        return tuple(files)
 
 
 _SPEEDS = _grid(1.0, 150.0, 1.0)   # V = 0 does not roll: the sweep starts at 1 km/h
+# chapter 5: 1 km/h steps where body bounce lives (~9 km/h), 5 km/h above
+_CH5_SPEEDS = _grid(1.0, 20.0, 1.0) + _grid(25.0, 150.0, 5.0)
+_CH5_QUICK = (8.0, 20.0, 50.0, 80.0, 120.0, 150.0)
+_CH5_MODELS = ("fixed_axle", "quarter_car")
+_TYRE_MODELS = ("single_point", "rigid_ring")
+
+
+def _ch5(name, figure, title, names, phases=(None,)):
+    return Study(name=name, figure=figure, title=title, kind="chapter5", tyre="radial_vehicle",
+                 models=_CH5_MODELS, tyre_models=_TYRE_MODELS, nonuniformity_names=names, phases_rad=phases,
+                 speeds_kmh=_CH5_SPEEDS, quick_speeds_kmh=_CH5_QUICK)
 _QUICK_SPEEDS = (5.0, 10.0, 20.0, 30.0, 40.0, 60.0, 80.0, 100.0, 120.0, 150.0)
 
 STUDIES = {s.name: s for s in [
@@ -80,6 +113,13 @@ STUDIES = {s.name: s for s in [
           nonuniformity=Nonuniformity.first_harmonic_runout(0.9e-3),
           tyre_models=("single_point", "rigid_ring"),
           speeds_kmh=_grid(2.0, 150.0, 2.0), quick_speeds_kmh=(10.0, 40.0, 80.0, 120.0, 150.0)),
+    _ch5("ch5-runout", "Fig. 5.4", "Radial runout 0.9 mm: force variations at the wheel-hub joint", ("runout",)),
+    _ch5("ch5-stiffness", "Fig. 5.6", "Radial stiffness variation tuned to 180 N fixed-axle amplitude",
+         ("stiffness",)),
+    _ch5("ch5-peak", "Fig. 5.9", "Measured 'peak' profile (stand-in) scaled to 180 N", ("peak",)),
+    _ch5("ch5-harmonic", "Fig. 5.12", "Measured 'harmonic' profile (stand-in) scaled to 180 N", ("harmonic",)),
+    _ch5("ch5-phase", "Fig. 5.14", "Runout 0.9 mm + stiffness variation (180 N) at phase theta",
+         ("runout+stiffness",), phases=(0.0, 1.5707963267948966, 3.141592653589793, 4.71238898038469)),
 ]}
 
 

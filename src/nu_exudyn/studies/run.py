@@ -28,6 +28,30 @@ def _tyre_model_point(law, Iw, point):
     return steady_rolling(law, Iw, speed_kmh * KMH, tyre_model=tyre_model)
 
 
+def _chapter5_point(tyre, point):
+    """One chapter-5 operating point; lift-off is recorded as a skipped point with its reason."""
+    from ..params.nonuniformity_data import named_nonuniformity
+    from ..rigs.fixed_axle import steady_state, make_rig
+    from ..rigs.quarter_car import QuarterCarRig
+    model, tyre_model, name, phase, speed_kmh = point
+    nonuni = named_nonuniformity(name, tyre, phase)
+    V = speed_kmh * KMH
+    if model == "fixed_axle":
+        rig = make_rig(ContactLaw(tyre, nonuni), tyre.Iw_nonuniformity_kgm2, V, tyre_model)
+    elif model == "quarter_car":
+        rig = QuarterCarRig(tyre, nonuni, V, tyre_model)
+    else:
+        raise ValueError(f"unknown vehicle model {model!r}")
+    out = steady_state(rig)
+    out["Fx_amp_N"] = out["Fx_pp_N"] / 2
+    out["Fz_amp_N"] = out["Fz_pp_N"] / 2
+    if "az_body_pp_mps2" in out:
+        out["az_body_amp_mps2"] = out["az_body_pp_mps2"] / 2
+    if out["lift_off"]:
+        out.update(status="skipped", error=f"tyre lift-off (min contact Fz {out['contact_Fz_min_N']:.0f} N)")
+    return out
+
+
 def _axle_point(law, Iw, z0, point):
     V, f = point
     return axle_excitation(law, Iw, V, z0, f)
@@ -61,6 +85,12 @@ def run_study(study: Study, quick: bool = False, jobs: int | None = None,
         H = np.array([linear.fx_per_z_eq426(law, v, 2 * math.pi * f, Iw) for v, f in grid])
         df["gain_linear_N_per_m"] = np.abs(H)
         df["phase_linear_rad"] = np.angle(H)
+    elif study.kind == "chapter5":
+        rows = map_points(partial(_chapter5_point, params), grid, jobs, study.name, progress)
+        df = pd.DataFrame(rows)
+        for i, col in reversed(list(enumerate(("model", "tyre_model", "nonuniformity", "phase_rad", "speed_kmh")))):
+            df.insert(0, col, [p[i] for p in grid])
+        df["phase_rad"] = df["phase_rad"].astype(float)
     elif study.kind == "fixed_axle_tyre_models":
         rows = map_points(partial(_tyre_model_point, law, Iw), grid, jobs, study.name, progress)
         df = pd.DataFrame(rows)
@@ -90,6 +120,15 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
         out["eq428_low_speed_limit_N_per_m"] = abs(linear.fx_per_rc_low_speed_eq428(law))
     if study.kind == "fixed_axle_tyre_models":
         out.update(ring_resonances(params, Iw, max(study.speeds_kmh)))
+    if study.kind == "chapter5":
+        out.update(quarter_car_resonances(params, study.tyre_models))
+        if any("stiffness" in n for n in study.nonuniformity_names):
+            out["cfza_for_180N_N_per_m"] = 180.0 / params.rho0_m
+            out["cfza_note"] = ("CFza = 180 N / rho0 with rho0 = Fz0/CFz = %.1f mm; the thesis's 10721 N/m "
+                                "implies rho0 = %.1f mm (180/10721), a loaded radius of %.4f m, which is "
+                                "neither rf0 - Fz0/CFz (%.4f m) nor Table C.3's r0 = %.4f m"
+                                % (params.rho0_m * 1e3, 180 / 10721 * 1e3, params.rf0_m - 180 / 10721,
+                                   params.axle_height_m, params.r0_m))
     if study.kind == "frf_axle_height":
         for v in study.speeds_mps:
             lin = linear.linearise_fixed_axle(law, v, Iw)
@@ -115,4 +154,20 @@ def ring_resonances(params: TyreParams, Iw: float, v_max_kmh: float) -> dict:
             if v_kmh <= v_max_kmh:
                 crossings.append({"freq_hz": f, "order": order, "speed_kmh": v_kmh})
     out["ring_resonance_speeds"] = crossings
+    return out
+
+
+def quarter_car_resonances(params: TyreParams, tyre_models) -> dict:
+    """Bounce and wheel-hop modes of the quarter car (Exudyn eigen-analysis) and their wheel-order-1 speeds."""
+    from ..rigs.quarter_car import QuarterCarRig
+    out = {}
+    for tm in tyre_models:
+        rig = QuarterCarRig(params, None, 10.0, tm)
+        modes = rig.eigenmodes()
+        re = rig.V / rig.Omega0
+        for label, dominant in (("bounce", "body_z"), ("wheel_hop", "hub_z")):
+            m = next(m for m in modes if m["dominant"] == dominant)
+            out[f"quarter_car_{tm}_{label}_hz"] = float(m["freq_hz"])
+            out[f"quarter_car_{tm}_{label}_damping_ratio"] = float(m["damping_ratio"])
+            out[f"quarter_car_{tm}_{label}_speed_kmh"] = float(2 * math.pi * m["freq_hz"] * re * 3.6)
     return out
