@@ -64,3 +64,11 @@ def test_rig_script_runs(tmp_path):
 def test_bad_jobs_is_usage_error(tmp_path):
     proc = _run(["-m", "nu_exudyn.cli", "all", "--jobs", "0", "--out", str(tmp_path / "o")], tmp_path)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr
+
+
+def test_quarter_car_script(tmp_path):
+    proc = _run([str(ROOT / "rigs" / "quarter_car.py"), "--speed-kmh", "60", "--nonuniformity", "runout"], tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert "Fz amplitude" in proc.stdout
+    bad = _run([str(ROOT / "rigs" / "quarter_car.py"), "--nonuniformity", "wobble"], tmp_path)
+    _assert_clean_error(bad, "wobble")

@@ -8,12 +8,14 @@ from .models.nonuniformity import Harmonic, RunoutProfile, Nonuniformity
 from .models.contact import ContactLaw
 from .models.tyre_body import TYRE_MODELS, check_tyre_model
 from .params.nonuniformity_data import load_force_profile, runout_from_force_profile, named_nonuniformity
-from .rigs.fixed_axle import FixedAxleRig, SolverSettings, steady_rolling, axle_excitation, make_rig
+from .rigs.fixed_axle import (FixedAxleRig, SolverSettings, steady_rolling, steady_state, axle_excitation,
+                              make_rig)
+from .rigs.quarter_car import QuarterCarRig
 from .studies import Study, STUDIES, get_study, run_study
 
 __version__ = "0.1.0"
 
 __all__ = ["InputError", "TyreParams", "load_tyre", "tyre_names", "Harmonic", "RunoutProfile",
            "Nonuniformity", "ContactLaw", "FixedAxleRig", "SolverSettings", "steady_rolling",
-           "axle_excitation", "make_rig", "TYRE_MODELS", "check_tyre_model", "load_force_profile",
+           "axle_excitation", "make_rig", "steady_state", "QuarterCarRig", "TYRE_MODELS", "check_tyre_model", "load_force_profile",
            "runout_from_force_profile", "named_nonuniformity", "Study", "STUDIES", "get_study", "run_study", "__version__"]
