@@ -5,7 +5,7 @@ section 4.1 (with the extensions the diagnosis looks for) are typed in again and
 with the rotation angle as the independent variable, so that samples fall exactly on the angles a
 uniformity machine would record. Measurement noise is added afterwards.
 """
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass
 from functools import lru_cache
 import csv
 import math

@@ -3,7 +3,6 @@ import math
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from nu_exudyn.diagnose.cli import main
@@ -45,6 +44,7 @@ BAD = {
     "zero speed": (_edit_row(good_lines(), 3, 0, "0"), "speed_kmh"),
     "angle above 360": (_edit_row(good_lines(), 5, 1, "400"), "angle_deg"),
     "header only": ([HEADER], "rows"),
+    "Fz with z down": (good_lines(fz_scale=-1.0), "Fz_N"),
 }
 
 
@@ -108,3 +108,17 @@ def test_module_entry_point_exit_code(tmp_path):
     proc = subprocess.run([sys.executable, "-m", "nu_exudyn.diagnose.cli", str(data)], capture_output=True,
                           text=True, cwd=tmp_path)
     assert proc.returncode == 2 and "--tyre" in proc.stderr
+
+
+def test_subcommand_wires_into_a_parent_parser(tmp_path, capsys):
+    import argparse
+    from nu_exudyn.diagnose.cli import add_subcommand, run
+    parser = argparse.ArgumentParser(prog="nu-report")
+    sub = parser.add_subparsers(dest="command", required=True)
+    add_subcommand(sub)
+    data = tmp_path / "bad.csv"
+    data.write_text("\n".join(BAD["two speeds"][0]) + "\n")
+    args = parser.parse_args(["diagnose", str(data), "--tyre", "bias_ply", "--out", str(tmp_path / "o")])
+    assert args.command == "diagnose" and args.tyre == "bias_ply"
+    assert run(args) == 2
+    _one_error_line(capsys.readouterr().err, "bad.csv", "speed_kmh")

@@ -2,14 +2,13 @@
 held-out split, the Exudyn confirmation's absolute phases, the low-speed Fz matching, the outputs."""
 import cmath
 import json
-import math
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
-from nu_exudyn import ContactLaw, Nonuniformity, load_tyre
+from nu_exudyn import ContactLaw, Nonuniformity
 from nu_exudyn.analysis.periodic import harmonics
 from nu_exudyn.diagnose import fit, judge, report
 from nu_exudyn.diagnose.confirm import rig_phasors
@@ -120,3 +119,16 @@ def test_outputs_are_escaped_and_nothing_is_written_when_rendering_fails(tmp_pat
     with pytest.raises(RuntimeError):
         report.write_outputs(d, tmp_path / "out2")
     assert not (tmp_path / "out2").exists()
+
+
+def test_a_candidate_with_as_many_parameters_as_data_is_refused(bias_ply):
+    # three speeds: two train (8 real values); the triple has 8 real parameters and fits exactly
+    resp = fit.responses(ContactLaw(bias_ply), bias_ply.Iw_nonuniformity_kgm2, [10.0, 80.0, 150.0], (1,))
+    rng = np.random.default_rng(0)
+    meas = {ch: 50 * (rng.standard_normal((3, 1)) + 1j * rng.standard_normal((3, 1))) for ch in ("Fx", "Fz")}
+    base = fit.baseline_model(meas["Fz"], bias_ply.CFz_N_per_m)
+    train, test = judge.held_out_split(3)
+    cands = judge.evaluate(base, resp, meas, train, test, threshold_N=1.0)
+    triple = cands[-1]
+    assert len(triple.effects) == 3 and triple.dof == 0
+    assert not triple.admissible and "too few training speeds" in triple.verdict

@@ -43,8 +43,10 @@ def run(args) -> int:
         print(f"nu-report: diagnose failed: {exc}", file=sys.stderr)
         return EXIT_FAILED
     s = d.summary
-    print(f"diagnose: cause {s['cause']}, held-out Fx residual -{100 * s['gain']['fx_residual_reduction']:.0f} % "
-          f"(Exudyn), {s['wall_s']:.1f} s -> {paths['diagnosis.json']}, {paths['diagnosis.html']}")
+    gain = "baseline explains the data" if s["cause"] == "none" else \
+        f"held-out Fx residual -{100 * s['gain']['fx_residual_reduction']:.0f} % (Exudyn)"
+    print(f"diagnose: cause {s['cause']}, {gain}, {s['wall_s']:.1f} s -> {paths['diagnosis.json']}, "
+          f"{paths['diagnosis.html']}")
     return EXIT_OK
 
 

@@ -170,6 +170,9 @@ def _check_load(path, records, Fz0_N):
             raise InputError(path, "Fz_N", f"Fz swings over {swing:.4g} N, more than twice the tyre's nominal "
                              f"load Fz0 = {Fz0_N:g} N: forces must be in N")
         return
+    if mean < 0:
+        raise InputError(path, "Fz_N", f"mean Fz = {mean:.4g} N is negative: Fz is the road's push on the tyre, "
+                         "Fz = CFz rho >= 0 (eq. 4.3), z up")
     ratio = mean / Fz0_N
     lo, hi = MEAN_LOAD_BAND
     if not lo <= ratio <= hi:

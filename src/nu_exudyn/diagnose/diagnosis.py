@@ -3,7 +3,6 @@
 Returns plain data (a JSON-able summary plus arrays for the report); writes nothing.
 """
 from dataclasses import dataclass
-import math
 import time
 
 import numpy as np
@@ -13,8 +12,7 @@ from ..params.tyre import load_tyre
 from .confirm import confirm
 from .data import harmonics_of, load_measurement
 from .fit import baseline_model, match_low_speed_radial_force, responses
-from .judge import (GENERALISE_RATIO, PRACTICAL_FRACTION, REFERENCE, choose, evaluate, held_out_split,
-                    rms_residual)
+from .judge import PRACTICAL_FRACTION, RULES, choose, evaluate, held_out_split, rms_residual
 
 CHANNELS = ("Fx", "Fz")
 NOISE_MULTIPLE = 3.0       # a residual counts as "above noise" beyond this many phasor standard errors
@@ -65,6 +63,10 @@ def _fmt_params(p: dict) -> str:
                      for a, ph, label, unit, scale in _SHOWN if a in p)
 
 
+def _n(x: float) -> str:
+    return "< 0.01 N" if x < 0.01 else f"{x:.3g} N"
+
+
 def _discrepancy(speeds, measured, base, noise, base_params, chosen, gain):
     lo, hi = 0, len(speeds) - 1
     words = [f"Baseline (all radial force variation taken as runout, {_fmt_params(base_params)} "
@@ -73,19 +75,29 @@ def _discrepancy(speeds, measured, base, noise, base_params, chosen, gain):
         r = np.abs(measured[ch][:, 0] - base[:, 0, c])
         p = _growth_exponent(speeds, r, noise[ch])
         growth = f", growing about as V^{p:.1f}" if p is not None and r[hi] > r[lo] else ""
-        words.append(f"first-harmonic {ch} predicted {abs(base[hi, 0, c]):.3g} N at {speeds[hi]:g} km/h "
-                     f"where {abs(measured[ch][hi, 0]):.3g} N is measured; residual "
-                     f"{r[lo]:.3g} N at {speeds[lo]:g} km/h and {r[hi]:.3g} N at {speeds[hi]:g} km/h{growth}.")
+        words.append(f"first-harmonic {ch} predicted {_n(abs(base[hi, 0, c]))} at {speeds[hi]:g} km/h "
+                     f"where {_n(abs(measured[ch][hi, 0]))} is measured; residual "
+                     f"{_n(r[lo])} at {speeds[lo]:g} km/h and {_n(r[hi])} at {speeds[hi]:g} km/h{growth}.")
+    hi_res = [(abs(measured[ch][i, j] - base[i, j, c]), ch, j + 1, speeds[i])
+              for c, ch in enumerate(CHANNELS) for i in range(len(speeds)) for j in range(1, base.shape[1])]
+    if hi_res:
+        r, ch, n, v = max(hi_res)
+        words.append(f"Higher orders: largest residual {_n(r)} ({ch} order {n} at {v:g} km/h).")
     if chosen is None:
         words.append("No extension earns its place on the held-out speeds at practical size: cause none.")
     else:
         words.append(f"Cause: {chosen.name} ({_fmt_params(chosen.model.params())}); held-out Fx residual "
-                     f"{gain['baseline_Fx_N']:.3g} N -> {gain['extended_Fx_N']:.3g} N "
+                     f"{_n(gain['baseline_Fx_N'])} -> {_n(gain['extended_Fx_N'])} "
                      f"({100 * gain['fx_residual_reduction']:.0f} % lower, re-simulated in Exudyn).")
     return " ".join(words)
 
 
+def _reduction(base: float, ext: float) -> float:
+    return 0.0 if base == 0 else 1.0 - ext / base
+
+
 def diagnose(data_path, tyre="bias_ply") -> Diagnosis:
+    """Read, fit, judge and confirm; raises InputError for bad input before any simulation."""
     t0 = time.time()
     params = load_tyre(tyre)
     meas = load_measurement(data_path, params.Fz0_N)
@@ -108,41 +120,37 @@ def diagnose(data_path, tyre="bias_ply") -> Diagnosis:
     sim_base = confirm(ContactLaw(params, base.nonuniformity("baseline")), Iw, speeds, orders)
     sim_ext = sim_base if chosen is None else \
         confirm(ContactLaw(params, extended.nonuniformity(chosen.name)), Iw, speeds, orders)
-    rms_base = rms_residual(measured, sim_base["phasors"][list(test)], test)
-    rms_ext = rms_residual(measured, sim_ext["phasors"][list(test)], test)
-    reduction = 0.0 if chosen is None or rms_base["Fx"] == 0 else 1.0 - rms_ext["Fx"] / rms_base["Fx"]
-    gain = {"fx_residual_reduction": float(reduction),
-            "fz_residual_reduction": 0.0 if chosen is None or rms_base["Fz"] == 0 else 1.0 - rms_ext["Fz"] / rms_base["Fz"],
+    held = list(test)
+    rms_base = rms_residual(measured, sim_base["phasors"][held], test)
+    rms_ext = rms_residual(measured, sim_ext["phasors"][held], test)
+    gain = {"fx_residual_reduction": 0.0 if chosen is None else _reduction(rms_base["Fx"], rms_ext["Fx"]),
+            "fz_residual_reduction": 0.0 if chosen is None else _reduction(rms_base["Fz"], rms_ext["Fz"]),
             "baseline_Fx_N": rms_base["Fx"], "extended_Fx_N": rms_ext["Fx"], "verified_by": "exudyn",
             "on": "held-out speeds, orders " + ", ".join(map(str, orders))}
-    lin_base = rms_residual(measured, base.phasors(resp, test), test)
     summary = {
         "cause": "none" if chosen is None else chosen.name,
         "tyre": params.name, "tyre_file": params.source_file, "data_file": meas.source,
         "speeds_kmh": speeds.tolist(), "train_speeds_kmh": speeds[list(train)].tolist(),
-        "held_out_speeds_kmh": speeds[list(test)].tolist(), "orders": list(orders),
+        "held_out_speeds_kmh": speeds[held].tolist(), "orders": list(orders),
         "revolutions_per_speed": [r.n_rev for r in meas.records],
-        "baseline": {"params": base.params(), "rms_residual_N": rms_base, "rms_residual_linear_N": lin_base,
+        "baseline": {"params": base.params(), "rms_residual_N": rms_base,
+                     "rms_residual_linear_N": rms_residual(measured, base.phasors(resp, test), test),
                      "assumption": "every harmonic of the lowest-speed Fz is runout: rc_n = Fz_n / CFz"},
         "extended": {"name": "baseline" if chosen is None else chosen.name, "params": extended.params(),
                      "rms_residual_N": rms_ext,
                      "rms_residual_linear_N": rms_residual(measured, extended.phasors(resp, test), test)},
         "candidates": [c.as_dict() for c in cands],
         "gain": gain,
-        "rules": {"criterion": "BIC = n ln(RSS/n) + k ln n on the first-harmonic Fx, Fz of the training speeds",
-                  "reference": REFERENCE,
-                  "generalise_ratio": GENERALISE_RATIO,
-                  "practical_fraction": PRACTICAL_FRACTION, "practical_threshold_N": threshold,
-                  "practical_rule": f"each effect alone adds >= {PRACTICAL_FRACTION:.0%} of the lowest-speed "
-                                    "first-harmonic Fz at some measured speed",
+        "rules": {**RULES, "practical_threshold_N": threshold,
                   "rms_residual": "rms over the revolution of the order 1-4 residual, mean over held-out speeds"},
         "noise_N": {"Fx": float(np.median(harm.noise_Fx_N)), "Fz": float(np.median(harm.noise_Fz_N))},
         "exudyn": {"periodicity_error": max(sim_base["periodicity_error"], sim_ext["periodicity_error"]),
                    "steps": sim_base["steps"] + (0 if sim_ext is sim_base else sim_ext["steps"])},
         "baseline_residuals": _phasor_table(speeds, orders, measured, sim_base["phasors"], noise),
         "extended_residuals": _phasor_table(speeds, orders, measured, sim_ext["phasors"], noise),
+        "discrepancy": _discrepancy(speeds, measured, sim_base["phasors"], noise, base.params(), chosen,
+                                    gain),
+        "wall_s": round(time.time() - t0, 3),
     }
-    summary["discrepancy"] = _discrepancy(speeds, measured, sim_base["phasors"], noise, base.params(), chosen, gain)
-    summary["wall_s"] = round(time.time() - t0, 3)
     return Diagnosis(summary=summary, speeds_kmh=speeds, orders=orders, test=test, measured=measured,
                      baseline=sim_base["phasors"], extended=sim_ext["phasors"], noise=noise)

@@ -6,11 +6,11 @@ Rules (an extension is the baseline plus one or more effects, refitted with the 
 2. it must generalise: on the held-out speeds its first-harmonic residual must be at most
    ``GENERALISE_RATIO`` of the best of the models it extends;
 3. each of its effects must be of practical size: both the force the effect itself exerts and the
-   change the whole extension makes to the predicted first-harmonic Fx or Fz (against the runout-only
-   refit) must reach ``PRACTICAL_FRACTION`` of the first-harmonic radial force variation at the lowest
-   speed, at some measured speed. (The change matters because a stiffness variation's Fz is largely
-   traded against a smaller runout; the own force because a pair of effects can cancel each other.
-   A drop-one change would wrongly reject two real effects whose signatures overlap in part.)
+   change it makes to the predicted first-harmonic Fx or Fz (against the same candidate without it,
+   refitted) must reach ``PRACTICAL_FRACTION`` of the first-harmonic radial force variation at the
+   lowest speed, at some measured speed. (The change matters because a stiffness variation's Fz is
+   largely traded against a smaller runout; the own force because two effects can cancel each other.
+   Where the other effects can mimic it to within that size, it has not earned its place.)
 Model-form errors (a slightly different loaded radius, nonlinearity) leave residuals far above the
 sensor noise that any extra parameter soaks up on the training speeds; rules 2 and 3 stop those.
 Among the admissible extensions the lowest BIC wins; none admissible means the cause is ``none``.
@@ -25,6 +25,20 @@ from .fit import Model, bic, candidate_sets, fit_first_harmonic
 PRACTICAL_FRACTION = 0.10
 GENERALISE_RATIO = 0.8
 REFERENCE = "runout_refit"
+MIN_DOF = 2                # an exact fit (no residual left) says nothing: its BIC would be -inf
+RULES = {
+    "criterion": "BIC = n ln(RSS/n) + k ln n on the first-harmonic Fx, Fz phasors of the training speeds; "
+                 "must be lower than that of every model the candidate extends",
+    "reference": REFERENCE,
+    "generalise_ratio": GENERALISE_RATIO,
+    "generalise_rule": f"held-out first-harmonic residual <= {GENERALISE_RATIO:g} x that of the best model "
+                       "the candidate extends",
+    "practical_fraction": PRACTICAL_FRACTION,
+    "practical_rule": f"each effect's own force and the change it makes to the predicted forces (against the "
+                      f"candidate without it, refitted) reach >= {PRACTICAL_FRACTION:.0%} of the lowest-speed "
+                      "first-harmonic Fz, at some measured speed, in Fx or Fz",
+    "min_dof": MIN_DOF,
+}
 
 
 def held_out_split(n_speeds: int) -> tuple:
@@ -59,6 +73,7 @@ class Candidate:
     effects: tuple
     model: Model
     criterion: float
+    dof: int               # real training values minus real parameters
     rms_h1: dict           # held-out, first harmonic (what rule 2 judges)
     rms: dict              # held-out, all orders (what is reported)
     effect_forces_N: dict
@@ -86,17 +101,20 @@ def evaluate(base: Model, resp, meas: dict, train, test, threshold_N: float) -> 
         pred = model.phasors(resp, test)
         out.append(Candidate(
             name=_name(effects), effects=effects, model=model,
-            criterion=bic(rss, n, 2 * (1 + len(effects))),
+            criterion=bic(rss, n, 2 * (1 + len(effects))), dof=n - 2 * (1 + len(effects)),
             rms_h1=rms_residual(meas, pred, test, first_only=True), rms=rms_residual(meas, pred, test),
             effect_forces_N={e: model.effect_force_N(resp, e) for e in effects}))
     by_effects = {c.effects: c for c in out}
-    ref_first = out[0].model.phasors(resp)[:, 0, :]
+    first = {c.effects: c.model.phasors(resp)[:, 0, :] for c in out}
     out[0].contributions_N = {}
     for c in out[1:]:
-        change = float(np.max(np.abs(c.model.phasors(resp)[:, 0, :] - ref_first)))
-        c.contributions_N = {e: min(c.effect_forces_N[e], change) for e in c.effects}
+        without = {e: tuple(x for x in c.effects if x != e) for e in c.effects}
+        c.contributions_N = {e: min(c.effect_forces_N[e], float(np.max(np.abs(first[c.effects] - first[w]))))
+                             for e, w in without.items()}
         subs = [by_effects[s] for s in by_effects if set(s) < set(c.effects)]
         reasons = []
+        if c.dof < MIN_DOF:
+            reasons.append(f"too few training speeds for its {2 * (1 + len(c.effects))} parameters")
         if not all(c.criterion < s.criterion for s in subs):
             reasons.append("its extra parameters do not earn their place (BIC)")
         best_sub = min(combined(s.rms_h1) for s in subs)

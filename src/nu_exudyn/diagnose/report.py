@@ -99,10 +99,17 @@ def environment() -> jinja2.Environment:
                               undefined=jinja2.StrictUndefined)
 
 
-def render_html(d: Diagnosis) -> str:
+def section_context(d: Diagnosis) -> dict:
+    """What the template's ``section`` macro takes: ``section(d, figures, first_harmonic)``; a larger
+    report can import the macro and include the diagnosis as one of its sections."""
     figures = {"first_harmonic": _png_b64(first_harmonic_figure(d)), "residuals": _png_b64(residual_figure(d))}
     first = [r for r in d.summary["baseline_residuals"] if r["order"] == 1]
-    return environment().get_template(TEMPLATE).render(d=d.summary, figures=figures, first_harmonic=first)
+    return {"d": d.summary, "figures": figures, "first_harmonic": first}
+
+
+def render_html(d: Diagnosis) -> str:
+    """The stand-alone page diagnosis.html."""
+    return environment().get_template(TEMPLATE).render(**section_context(d))
 
 
 def _file_mode() -> int:
