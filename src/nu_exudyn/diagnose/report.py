@@ -23,7 +23,7 @@ from ..paths import templates_dir  # noqa: E402
 from .diagnosis import CHANNELS, Diagnosis  # noqa: E402
 
 TEMPLATE = "diagnosis.html.j2"
-MEASURED = dict(marker="o", ms=5, lw=0, color="k")
+MEASURED = dict(marker="o", ms=6, lw=0, color="k", zorder=3)
 BASELINE = dict(ls="--", lw=1.5, color="C3", marker=".", label="baseline: all runout (Exudyn)")
 PHASE_SPAN_RAD = 0.5
 EXTENDED = dict(ls="-", lw=1.5, color="C0", marker=".", label="extended (Exudyn)")
