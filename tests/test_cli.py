@@ -6,7 +6,7 @@ import pytest
 
 from nu_exudyn.cli import main
 from nu_exudyn.studies import STUDIES
-from conftest import ROOT
+from thesis_eqs import ROOT
 
 def test_list_names_every_study_and_its_figure(capsys):
     assert main(["list"]) == 0

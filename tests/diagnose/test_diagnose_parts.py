@@ -13,7 +13,7 @@ from nu_exudyn.analysis.periodic import harmonics
 from nu_exudyn.diagnose import fit, judge, report
 from nu_exudyn.diagnose.confirm import rig_phasors
 from nu_exudyn.diagnose.data import Measurement, SpeedRecord, harmonics_of
-from conftest import eq427_inline
+from thesis_eqs import eq427_inline
 
 
 def _record(phi, fx, fz, v=10.0):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from nu_exudyn import ContactLaw, Nonuniformity, get_study, run_study, steady_rolling, axle_excitation
-from conftest import eq426_inline, eq427_inline
+from thesis_eqs import eq426_inline, eq427_inline
 
 KMH = 1 / 3.6
 

@@ -6,7 +6,7 @@ import pytest
 
 from nu_exudyn import ContactLaw
 from nu_exudyn.models import linear
-from conftest import eq426_inline, eq427_inline
+from thesis_eqs import eq426_inline, eq427_inline
 
 
 @pytest.mark.parametrize("V", [10.0, 40.0])

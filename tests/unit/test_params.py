@@ -2,7 +2,7 @@
 import pytest
 
 from nu_exudyn import InputError, load_tyre, tyre_names
-from conftest import ROOT
+from thesis_eqs import ROOT
 
 GOOD = (ROOT / "vehicle" / "tyres" / "bias_ply.toml").read_text()
 

@@ -2,7 +2,7 @@ import pytest
 
 from nu_exudyn import InputError
 from nu_exudyn.params.quarter_car import load_quarter_car
-from conftest import ROOT
+from thesis_eqs import ROOT
 
 GOOD = (ROOT / "vehicle" / "quarter_car.toml").read_text()
 
