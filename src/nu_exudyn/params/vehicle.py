@@ -9,7 +9,7 @@ rate, a missing hardpoint or a bushing matrix that is not symmetric positive sem
 Each dataclass field says in its metadata how it is validated; the reader below walks those fields, so
 adding a parameter is one line here and one line in the data file.
 """
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 import hashlib
 
@@ -196,6 +196,29 @@ class Springs:
     damper: str = _f("str")
 
 
+def _tuning_class(axle, names):
+    @dataclass(frozen=True)
+    class Tuning:
+        """Values found by the K&C tuning (``nu_exudyn.vehicle.tuning``), replacing the tabled ones when
+        the vehicle is loaded with ``tuned=True``; a field left out keeps its tabled value."""
+
+        targets: tuple = _f("names")
+        bushing_diag_N_per_m: tuple = _f("vec3pos", optional=True)
+        spring_rate_N_per_m: float = _f("pos", optional=True)
+        arb_rate_N_per_m: float = _f("nonneg", optional=True)
+        steering_compliance_rate_rack_N_per_m: float = _f("pos", optional=True)   # front only
+        rear_link_stiffness_N_per_m: tuple = _f("rates", optional=True)           # rear only
+        leading_link_stiffness_N_per_m: tuple = _f("rates", optional=True)        # rear only
+        hardpoints: Hardpoints = _f("points", names=names, key="hardpoints_m", partial=True, optional=True)
+
+    Tuning.__name__ = Tuning.__qualname__ = f"{axle}Tuning"
+    return Tuning
+
+
+FrontTuning = _tuning_class("Front", FRONT_HARDPOINTS)
+RearTuning = _tuning_class("Rear", REAR_HARDPOINTS)
+
+
 @dataclass(frozen=True)
 class McPhersonParams:
     alignment: FrontAlignment = _f("table", cls=FrontAlignment)
@@ -203,6 +226,7 @@ class McPhersonParams:
     bodies: FrontBodies = _f("table", cls=FrontBodies)
     springs: Springs = _f("table", cls=Springs)
     bushing: Bushing = _f("table", cls=Bushing, key="bushing_lca_front")
+    tuned: FrontTuning = _f("table", cls=FrontTuning, optional=True)
 
 
 @dataclass(frozen=True)
@@ -214,6 +238,7 @@ class MultilinkParams:
     bushing: Bushing = _f("table", cls=Bushing, key="bushing_lca")
     rear_link_mount: AxisMount = _f("table", cls=AxisMount)
     leading_link_mount: AxisMount = _f("table", cls=AxisMount)
+    tuned: RearTuning = _f("table", cls=RearTuning, optional=True)
 
 
 @dataclass(frozen=True)
@@ -265,8 +290,10 @@ def vehicle_names() -> list[str]:
     return sorted(p.stem for p in vehicle_dir().glob("*.toml"))
 
 
-def load_vehicle(name_or_path="bmw_e39") -> VehicleParams:
-    """Load a vehicle set by name (``vehicle/NAME.toml``) or by path."""
+def load_vehicle(name_or_path="bmw_e39", tuned=True) -> VehicleParams:
+    """Load a vehicle set by name (``vehicle/NAME.toml``) or by path.
+
+    ``tuned``: apply the ``[front.tuned]`` values (marked as tuned in the file) over the tabled ones."""
     p = Path(name_or_path)
     if not (p.suffix == ".toml" or p.exists()):
         p = vehicle_dir() / f"{name_or_path}.toml"
@@ -283,25 +310,63 @@ def load_vehicle(name_or_path="bmw_e39") -> VehicleParams:
         else:
             out["global_" if key == "global" else key] = _read_table(p, key, raw[key], kind)
     digest = hashlib.sha256(p.read_bytes()).hexdigest()[:16]
-    return VehicleParams(name=p.stem, source_file=str(p), description=raw["description"],
-                         content_hash=digest, **out)
+    car = VehicleParams(name=p.stem, source_file=str(p), description=raw["description"],
+                        content_hash=digest, **out)
+    return _apply_tuning(car) if tuned else car
 
 
-def _check_keys(path, prefix, table, expected):
+def _apply_tuning(car):
+    return replace(car, front=_tuned(car.front), rear=_tuned(car.rear),
+                   steering=_tuned_steering(car.steering, car.front.tuned))
+
+
+def _tuned(sus):
+    t = sus.tuned
+    if t is None:
+        return sus
+    changes = {}
+    if t.bushing_diag_N_per_m is not None:
+        K = [list(r) for r in sus.bushing.stiffness]
+        for i, k in enumerate(t.bushing_diag_N_per_m):
+            K[i][i] = k
+        changes["bushing"] = replace(sus.bushing, stiffness=tuple(map(tuple, K)))
+    springs = {k: getattr(t, k) for k in ("spring_rate_N_per_m", "arb_rate_N_per_m") if getattr(t, k) is not None}
+    if springs:
+        changes["springs"] = replace(sus.springs, **springs)
+    for mount in ("rear_link", "leading_link"):
+        k = getattr(t, f"{mount}_stiffness_N_per_m", None)
+        if k is not None:
+            changes[f"{mount}_mount"] = replace(getattr(sus, f"{mount}_mount"), stiffness_N_per_m=k)
+    if t.hardpoints is not None:
+        hp, th = sus.hardpoints, t.hardpoints
+        coords = tuple(th.coords[th.names.index(n)] if n in th.names else c for n, c in zip(hp.names, hp.coords))
+        changes["hardpoints"] = Hardpoints(hp.names, coords)
+    return replace(sus, **changes)
+
+
+def _tuned_steering(steering, t):
+    if t is None or t.steering_compliance_rate_rack_N_per_m is None:
+        return steering
+    return replace(steering, compliance_rate_rack_N_per_m=t.steering_compliance_rate_rack_N_per_m)
+
+
+def _check_keys(path, prefix, table, expected, optional=()):
     if not isinstance(table, dict):
         raise InputError(path, prefix.rstrip("."), "expected a table")
     for key in table:
         if key not in expected:
             raise InputError(path, f"{prefix}{key}", "unknown key")
     for key in expected:
-        if key not in table:
+        if key not in table and key not in optional:
             raise InputError(path, f"{prefix}{key}", "missing key")
 
 
 def _read_table(path, dotted, table, cls):
     keys = {f.metadata.get("key", f.name): f for f in fields(cls)}
-    _check_keys(path, f"{dotted}.", table, keys)
-    values = {f.name: _read_value(path, f"{dotted}.{k}", table[k], f.metadata) for k, f in keys.items()}
+    optional = {k for k, f in keys.items() if f.metadata.get("optional")}
+    _check_keys(path, f"{dotted}.", table, keys, optional)
+    values = {f.name: (_read_value(path, f"{dotted}.{k}", table[k], f.metadata) if k in table else None)
+              for k, f in keys.items()}
     return cls(**values)
 
 
@@ -323,7 +388,11 @@ def _read_value(path, key, value, meta):
     if kind == "table":
         return _read_table(path, key, value, meta["cls"])
     if kind == "points":
-        return _hardpoints(path, key, value, meta["names"])
+        return _hardpoints(path, key, value, meta["names"], partial=bool(meta.get("partial")))
+    if kind == "names":
+        if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+            raise InputError(path, key, "expected a list of names")
+        return tuple(value)
     if kind == "matrix6":
         return _psd_matrix(path, key, value)
     if kind == "axes":
@@ -345,15 +414,17 @@ def _vector(path, key, value, n, *, positive=False, non_negative=False):
                  for i, v in enumerate(value))
 
 
-def _hardpoints(path, key, table, names):
+def _hardpoints(path, key, table, names, partial=False):
+    """All of ``names`` (or, ``partial``, a subset of them: tuned overrides)."""
     if not isinstance(table, dict):
         raise InputError(path, key, "expected a table of hardpoints")
     for name in names:
-        if name not in table:
+        if name not in table and not partial:
             raise InputError(path, f"{key}.{name}", "missing hardpoint")
     for name in table:
         if name not in names:
             raise InputError(path, f"{key}.{name}", f"unknown hardpoint (known: {', '.join(names)})")
+    names = [n for n in names if n in table]
     coords = tuple(_vector(path, f"{key}.{n}", table[n], 3) for n in names)
     for n, c in zip(names, coords):
         # left-side data: a point on the right half would mirror onto the wrong side

@@ -25,10 +25,11 @@ from ..params.vehicle import load_vehicle
 from ..vehicle.build import Builder
 from ..vehicle.corner import wheel_attitude
 from ..vehicle.mcpherson import McPhersonAxle
+from ..vehicle.multilink import MultilinkAxle
 from ..vehicle.strut import LEFT, RIGHT
 
 G = 9.81
-AXLES = {"front": McPhersonAxle}
+AXLES = {"front": McPhersonAxle, "rear": MultilinkAxle}
 TESTS = ("bounce", "roll", "lateral", "longitudinal", "turning")
 
 
@@ -101,7 +102,11 @@ class KCRig:
             fx, fy, fz = force.get(s, (0.0, 0.0, 0.0))
             self.mbs.SetLoadParameter(self.pad[s], "loadVector", [fx, fy, self.static_load_N + fz])
             self.mbs.SetLoadParameter(self.moment[s], "loadVector", [0.0, 0.0, moment.get(s, 0.0)])
-        if not self.mbs.SolveStatic(self.ss):
+        try:
+            ok = self.mbs.SolveStatic(self.ss)
+        except exu.SolverError:
+            ok = False
+        if not ok:
             raise RuntimeError(f"K&C {self.axle_name}: static solve failed for pad loads {force}, {moment}")
         return self.measure()
 
@@ -171,15 +176,22 @@ class KCRig:
             return 0.5 * sum(sg * (p[s][key] - m[s][key]) for s, sg in zip((LEFT, RIGHT), sign))
 
         p, m = run("bounce", loads.vertical_N)
-        rows.append(("bounce", "bounce stiffness", 2 * loads.vertical_N / mean(p, m, "z_m") / 1e3, "N/mm"))
+        dz = mean(p, m, "z_m")
+        rows.append(("bounce", "bounce stiffness", 2 * loads.vertical_N / dz / 1e3, "N/mm"))
+        # kinematics at the design position (Figs. 3.9/3.15 have no numbers: reported, no target)
+        rows.append(("bounce", "toe-in per bounce travel", math.degrees(mean(p, m, "toe_in_rad")) / dz, "deg/m"))
+        rows.append(("bounce", "camber per bounce travel", math.degrees(mean(p, m, "camber_rad")) / dz, "deg/m"))
+        rows.append(("bounce", "longitudinal per bounce travel", mean(p, m, "x_m") / dz, "m/m"))
         p, m = run("roll", loads.vertical_N)
         rows.append(("roll", "roll stiffness", 2 * loads.vertical_N / mean(p, m, "z_m", (1, -1)) / 1e3, "N/mm"))
         F = loads.lateral_N
         p, m = run("lateral", F)
         inward = mean(p, m, "y_m", (-1, 1))           # inward wheel-centre motion per 2F
         rows.append(("lateral", "lateral stiffness", 2 * F / inward / 1e6, "kN/mm"))
-        rows.append(("lateral", "toe-out per lateral force", -math.degrees(mean(p, m, "toe_in_rad")) / (2 * F / 1e3),
-                     "deg/kN"))
+        # wanted (p. 27): toe-out at the front, toe-in at the rear, for an inward force
+        sign, name = (-1, "toe-out") if self.axle_name == "front" else (1, "toe-in")
+        rows.append(("lateral", f"{name} per lateral force",
+                     sign * math.degrees(mean(p, m, "toe_in_rad")) / (2 * F / 1e3), "deg/kN"))
         F = loads.longitudinal_N
         p, m = run("longitudinal", F)
         rows.append(("longitudinal", "longitudinal stiffness", 2 * F / -mean(p, m, "x_m") / 1e6, "kN/mm"))
@@ -200,3 +212,71 @@ class KCRig:
             d = self.design[LEFT]
             out.append({"test": test, "load": a, **{k: r[k] - d[k] for k in r}})
         return out
+
+
+# ---- the kc-front / kc-rear study -----------------------------------------------------------------
+
+#: Table 3.1 / 3.2 rows of vehicle/thesis_reference.csv, by (axle, quantity)
+REFERENCE_IDS = {
+    "bounce stiffness": "bounce_stiffness", "roll stiffness": "roll_stiffness",
+    "lateral stiffness": "lateral_stiffness", "toe-out per lateral force": "toe_lateral",
+    "toe-in per lateral force": "toe_lateral", "longitudinal stiffness": "longitudinal_stiffness",
+    "toe-in per braking force": "toe_longitudinal", "steering compliance under Mz": "steering_stiffness"}
+TABLE = {"front": "tab3_1", "rear": "tab3_2"}
+COLUMNS = ["test", "quantity", "value", "unit", "target", "target_source"]
+CURVE_STEPS = {"bounce": 1500.0, "roll": 1000.0, "lateral": 2000.0, "longitudinal": 2000.0, "turning": 1000.0}
+
+
+def _reference():
+    import pandas as pd
+    from ..paths import vehicle_dir
+    return pd.read_csv(vehicle_dir() / "thesis_reference.csv").set_index("id")
+
+
+#: eigen-analysis rows (full car, rolling): mode -> thesis reference id (chapter 5's quarter car)
+MODE_REFERENCE = {"body bounce": "ch5_bounce_freq", "body pitch": None, "body roll": None,
+                  "front wheel hop": "ch5_wheel_hop_freq", "rear wheel hop": "ch5_wheel_hop_freq"}
+
+
+def run_kc(axle="front", quick=False, vehicle=None):
+    """The Table 3.1 (front) / 3.2 (rear) quantities beside the thesis's values, one row per entry, and
+    the full car's body and this axle's wheel-hop eigenfrequencies (``quick`` changes nothing: the
+    whole study takes a few seconds)."""
+    import pandas as pd
+    from ..vehicle.assembly import FullVehicle
+    from ..vehicle.eigen import modes
+    rig = KCRig(vehicle, axle=axle)
+    ref = _reference()
+    rows = []
+    for test, quantity, value, unit in rig.rates():
+        rid = f"{TABLE[axle]}_{REFERENCE_IDS.get(quantity, '')}"
+        if quantity in REFERENCE_IDS and rid in ref.index:
+            target, source = float(ref.loc[rid, "value"]), str(ref.loc[rid, "source"])
+        else:
+            target, source = float("nan"), ""
+        rows.append((test, quantity, float(value), unit, target, source))
+    car = FullVehicle(rig.vehicle, rolling=True)
+    car.static_equilibrium()
+    for mode, f in modes(car).items():
+        if mode.endswith("wheel hop") and not mode.startswith(axle):
+            continue
+        rid = MODE_REFERENCE[mode]
+        target, source = (float(ref.loc[rid, "value"]), f"{ref.loc[rid, 'source']} (quarter car)") \
+            if rid in ref.index else (float("nan"), "")
+        rows.append(("eigen", f"{mode} frequency", f, "Hz", target, source))
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def kc_curves(axle="front", quick=False, vehicle=None):
+    """The K&C curves (Figs. 3.9/3.10 front, 3.15/3.16 rear), left wheel, changes from the design state:
+    columns test, load (N or N m at each pad), x_mm, y_mm, z_mm, toe_in_deg, camber_deg, steer_deg."""
+    import pandas as pd
+    rig = KCRig(vehicle, axle=axle)
+    n = 5 if quick else 21
+    out = []
+    for test in TESTS:
+        for r in rig.curve(test, np.linspace(-CURVE_STEPS[test], CURVE_STEPS[test], n)):
+            out.append({"test": test, "load": r["load"], "x_mm": 1e3 * r["x_m"], "y_mm": 1e3 * r["y_m"],
+                        "z_mm": 1e3 * r["z_m"], "toe_in_deg": math.degrees(r["toe_in_rad"]),
+                        "camber_deg": math.degrees(r["camber_rad"]), "steer_deg": math.degrees(r["steer_rad"])})
+    return pd.DataFrame(out)

@@ -12,6 +12,19 @@ from exudyn.utilities import RigidBodyInertia
 IDENTITY = np.eye(3)
 
 
+def universal_axes(joint, bushing):
+    """Universal-joint axes (columns) of an arm pivoting on a joint and a bushing: the swing axis
+    joint -> bushing, the locked axis, the near-vertical axis (free).
+
+    Were the free axis not along the joint-bushing line, swinging the arm would strain the bushing and
+    stiffen the wheel rate."""
+    e1 = bushing - joint
+    e1 = e1 / np.linalg.norm(e1)
+    e3 = np.array([0.0, 0.0, 1.0]) - e1[2] * e1
+    e3 /= np.linalg.norm(e3)
+    return np.column_stack([e1, np.cross(e3, e1), e3])
+
+
 class Builder:
     """Creates bodies, joints and force elements on ``mbs`` from world coordinates."""
 
@@ -20,6 +33,7 @@ class Builder:
         self.gravity = [float(g) for g in gravity]
         self._ref = {}
         self._names = set()
+        self.total_mass_kg = 0.0
         self.ground = mbs.CreateGround(referencePosition=[0.0, 0.0, 0.0])
         self._ref[int(self.ground)] = np.zeros(3)
 
@@ -35,6 +49,7 @@ class Builder:
         b = self.mbs.CreateRigidBody(name=name, inertia=inertia, referencePosition=list(map(float, position)),
                                      gravity=self.gravity)
         self._ref[int(b)] = np.array(position, float)
+        self.total_mass_kg += float(mass_kg)
         return b
 
     def reference(self, body) -> np.ndarray:

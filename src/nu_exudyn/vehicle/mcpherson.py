@@ -17,11 +17,13 @@ and one arm-yaw DOF held by the bushing per side, no redundant constraint (tests
 """
 import numpy as np
 
+from .build import universal_axes
 from .corner import Corner, add_wheel
 from .steering import build_rack
 from .strut import StrutPair, LEFT, RIGHT
 
-ARM_UNIVERSAL = (1, 1, 1, 0, 1, 0)     # world y rotation locked: see lca_rear in the data file
+ARM_UNIVERSAL = (1, 1, 1, 0, 1, 0)     # free about the swing axis and the vertical: see lca_rear in the data
+
 
 
 def build_mcpherson_corner(builder, chassis, front, wheel, rack, struts, side) -> Corner:
@@ -39,7 +41,8 @@ def build_mcpherson_corner(builder, chassis, front, wheel, rack, struts, side) -
 
     bushing = builder.bushing(chassis, lca, P["lca_front"], front.bushing.stiffness_matrix(),
                               front.bushing.damping_matrix())
-    universal = builder.generic(chassis, lca, P["lca_rear"], ARM_UNIVERSAL)
+    universal = builder.generic(chassis, lca, P["lca_rear"], ARM_UNIVERSAL,
+                                universal_axes(P["lca_rear"], P["lca_front"]))
     ball = builder.spherical(lca, hub, P["ball_joint"])
     top = builder.spherical(chassis, rod, P["strut_top"])
     slide = builder.prismatic(rod, hub, P["strut_lower"], axis)

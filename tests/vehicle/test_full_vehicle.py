@@ -1,0 +1,78 @@
+"""The full car: no redundant constraints, static corner loads (Tables A.2, A.4), eigenfrequencies."""
+import math
+
+import numpy as np
+import pytest
+import exudyn as exu
+
+from nu_exudyn.params.vehicle import load_vehicle
+from nu_exudyn.rigs.kc import KCRig
+from nu_exudyn.vehicle.assembly import FullVehicle, G
+from nu_exudyn.vehicle.eigen import modes
+
+
+@pytest.fixture(scope="module")
+def car():
+    return load_vehicle()
+
+
+@pytest.fixture(scope="module")
+def unloaded(car):
+    fv = FullVehicle(car)
+    return fv, fv.static_equilibrium()
+
+
+def test_no_redundant_constraints(unloaded):
+    fv, _ = unloaded
+    dof = fv.degrees_of_freedom()
+    assert dof["redundantConstraints"] == 0
+    # chassis 6; front per side arm swing + arm yaw, rack; rear per side arm swing + arm yaw + hub toe
+    assert dof["degreeOfFreedom"] == 6 + 5 + 6
+
+
+def test_tyres_carry_the_whole_weight(unloaded):
+    fv, st = unloaded
+    total = sum(st[f"{c}_load_N"] for c in ("fl", "fr", "rl", "rr"))
+    assert total == pytest.approx(fv.builder.total_mass_kg * G, rel=1e-6)
+    # the model's mass is Table A.2's total plus the small numerical masses of the massless links
+    assert fv.builder.total_mass_kg == pytest.approx(fv.vehicle.unloaded.total_mass_kg, rel=0.005)
+
+
+def test_unloaded_car_sits_at_the_kerb_position_with_the_table_a2_axle_loads(car, unloaded):
+    _, st = unloaded
+    cm = car.unloaded.corner_masses_kg
+    assert (st["fl_load_N"] + st["fr_load_N"]) / G == pytest.approx(cm["fl"] + cm["fr"], rel=0.02)
+    assert (st["rl_load_N"] + st["rr_load_N"]) / G == pytest.approx(cm["rl"] + cm["rr"], rel=0.02)
+    # Table A.2's corners differ left/right while its CoG has y = 0; the symmetric model splits each
+    # axle evenly, which is within 2.3 % of every tabled corner (the rear-left one is the 2.3 %)
+    for c in ("fl", "fr", "rl", "rr"):
+        assert st[f"{c}_load_N"] / G == pytest.approx(cm[c], rel=0.025)
+        assert abs(st[f"{c}_wheel_centre_dz_m"]) < 1e-3
+
+
+def test_loaded_car_settles_to_the_table_a4_loads(car):
+    """Set up at kerb (unloaded), loaded with Table A.4's body: the axle loads are a result."""
+    st = FullVehicle(car, case="loaded").static_equilibrium()
+    cm = car.loaded.corner_masses_kg
+    assert (st["fl_load_N"] + st["fr_load_N"]) / G == pytest.approx(cm["fl"] + cm["fr"], rel=0.01)
+    assert (st["rl_load_N"] + st["rr_load_N"]) / G == pytest.approx(cm["rl"] + cm["rr"], rel=0.01)
+    # Table A.4's front corners differ by 3.5 % with a CoG at y = 0: a symmetric car is within 2.5 %
+    for c, m in cm.items():
+        assert st[f"{c}_load_N"] / G == pytest.approx(m, rel=0.025), c
+    assert st["rear_body_dz_m"] < st["front_body_dz_m"] < 0.0      # the load sits over the rear axle
+
+
+def test_eigenfrequencies_match_ride_and_wheel_hop_estimates(car):
+    """Independent estimates: bounce from the ride rate (wheel rate in series with the tyre) over the
+    body mass, wheel hop from (wheel rate + tyre rate) over the unsprung mass (quarter-car formulas)."""
+    fv = FullVehicle(car, rolling=True)
+    fv.static_equilibrium()
+    f = modes(fv)
+    kt = fv.tyre.CFz_N_per_m
+    kw = {a: {q: v for _, q, v, _ in KCRig(car, axle=a).rates()}["bounce stiffness"] * 1e3 for a in ("front", "rear")}
+    ride = sum(2 * k * kt / (k + kt) for k in kw.values())
+    assert f["body bounce"] == pytest.approx(math.sqrt(ride / car.unloaded.body_mass_kg) / (2 * math.pi), rel=0.1)
+    for a, mu in (("front", car.unloaded.unsprung_mass_front_kg), ("rear", car.unloaded.unsprung_mass_rear_kg)):
+        est = math.sqrt((kw[a] + kt) / mu) / (2 * math.pi)
+        assert f[f"{a} wheel hop"] == pytest.approx(est, rel=0.15), a
+    assert 0.8 < f["body pitch"] < 2.5 and 0.8 < f["body roll"] < 2.5
