@@ -27,8 +27,8 @@ class SolverSettings:
 
     relative_tolerance: float = 1e-7
     absolute_tolerance: float = 1e-10
-    steps_per_period_max: float = 50.0    # cap on the step: a period of excitation / this (states are
-                                          # resampled, so this only needs to resolve the motion)
+    steps_per_period_max: float = 40.0    # cap on the step: the period of the highest significant
+                                          # excitation order / this (states are resampled by angle)
     max_step_s: float = 1e-3              # and never more than this (resolves the ~50 Hz wheel mode)
 
     def as_dict(self):
@@ -142,6 +142,15 @@ def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
     return lin, [0.0, lin.Omega0 + x[0].imag, x[1].imag]
 
 
+def significant_order(nonuniformity, rel: float = 0.01) -> int:
+    """Highest runout order with at least ``rel`` of the largest harmonic's amplitude (1 if none)."""
+    series = nonuniformity.runout.series()
+    if not series:
+        return 1
+    top = max(h.amplitude_m for h in series)
+    return max(h.order for h in series if h.amplitude_m >= rel * top)
+
+
 def make_rig(law: ContactLaw, Iw_kgm2: float, speed_mps: float, tyre_model: str = "single_point",
              solver: SolverSettings = SolverSettings()):
     """The fixed-axle rig for a tyre body: ``single_point`` (thesis) or ``rigid_ring``."""
@@ -174,10 +183,13 @@ def steady_state(rig, n_rev: int = 2) -> dict:
     """
     x0, settle, Omega0 = rig.start()
     T = 2 * math.pi / Omega0
+    # the step must resolve the highest order the non-uniformity really has (a narrow 'peak' profile has
+    # ~20), not only the revolution: cap it by the period of that order
+    T_step = T / significant_order(rig.law.nonuniformity)
     t_run = settle + (n_rev + 0.05) * T
     sim_time, steps = 0.0, 0
     for _ in range(MAX_EXTENSIONS + 1):
-        res = rig.run(t_run, x0, T)
+        res = rig.run(t_run, x0, T_step)
         sim_time += t_run
         steps += res.meta["steps"]
         # resample the smooth states by angle and evaluate forces there: a narrow profile peak is then

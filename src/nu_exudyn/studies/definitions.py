@@ -75,7 +75,7 @@ class Study:
 _SPEEDS = _grid(1.0, 150.0, 1.0)   # V = 0 does not roll: the sweep starts at 1 km/h
 # chapter 5: 1 km/h steps where body bounce lives (~9 km/h), 5 km/h above
 _CH5_SPEEDS = _grid(1.0, 20.0, 1.0) + _grid(25.0, 150.0, 5.0)
-_CH5_QUICK = (8.0, 20.0, 50.0, 80.0, 120.0, 150.0)
+_CH5_QUICK = (30.0, 80.0, 140.0)
 _CH5_MODELS = ("fixed_axle", "quarter_car")
 _TYRE_MODELS = ("single_point", "rigid_ring")
 
