@@ -55,9 +55,9 @@ def chapter5(df, study, summary):
                         axes[row, col].axvline(v, color="grey", lw=0.7, ls=":")
                     axes[1, col].text(v, 0, f" {label.replace('_', ' ')} {v:.0f} km/h", rotation=90,
                                       fontsize=7, color="grey", va="bottom")
-        axes[0, col].set_title(model.replace("_", " "), fontsize=9)
-        axes[0, col].set_ylabel("Fx amplitude at the wheel-hub joint [N]")
-        axes[1, col].set_ylabel("Fz amplitude at the wheel-hub joint [N]")
+        axes[0, col].set_title(f"{model.replace('_', ' ')}: forces at the wheel-hub joint", fontsize=9)
+        axes[0, col].set_ylabel("Fx amplitude [N]")
+        axes[1, col].set_ylabel("Fz amplitude [N]")
         axes[1, col].set_xlabel("forward speed V [km/h]")
         for row in (0, 1):
             axes[row, col].set_ylim(bottom=0)
