@@ -76,3 +76,18 @@ def test_eigenfrequencies_match_ride_and_wheel_hop_estimates(car):
         est = math.sqrt((kw[a] + kt) / mu) / (2 * math.pi)
         assert f[f"{a} wheel hop"] == pytest.approx(est, rel=0.15), a
     assert 0.8 < f["body pitch"] < 2.5 and 0.8 < f["body roll"] < 2.5
+
+
+def test_free_body_vibration_dies_out_at_the_static_equilibrium(car):
+    """Released with a vertical velocity from equilibrium, the body swings (amplitude ~ v / omega_bounce)
+    and the dampers bring it back to the same equilibrium."""
+    fv = FullVehicle(car, rolling=True)
+    fv.static_equilibrium()
+    f_bounce = modes(fv)["body bounce"]
+    v0 = 0.1
+    r = FullVehicle(car, rolling=True).free_vibration(t_end_s=4.0, step_s=2e-3, body_velocity_mps=(0.0, 0.0, v0))
+    t, z = r["time"], r["body_position_z"]
+    swing = z.max() - z[0]
+    assert 0.3 * v0 / (2 * np.pi * f_bounce) < swing < 1.2 * v0 / (2 * np.pi * f_bounce)
+    assert abs(z[-1] - z[0]) < 0.05 * swing
+    assert np.abs(r["body_acceleration_z"][t > 3.5]).max() < 0.05

@@ -104,18 +104,16 @@ class FullVehicle:
         from ..results import Result
         from ..rigs.kc import static_settings
         mbs = self.mbs
-        if not mbs.SolveStatic(static_settings(), updateInitialValues=True):
-            raise RuntimeError("full vehicle: static equilibrium not found")
-        node = self.builder.node(self.chassis)
-        i0 = mbs.GetNodeODE2Index(node)
-        v = np.zeros(len(mbs.systemData.GetODE2Coordinates_t(exu.ConfigurationType.Initial)))
-        v[i0:i0 + 3] = body_velocity_mps
-        mbs.systemData.SetODE2Coordinates_t(v, exu.ConfigurationType.Initial)
         sensors = {q: mbs.AddSensor(SensorBody(bodyNumber=self.chassis, outputVariableType=t,
                                                storeInternal=True, writeToFile=False))
                    for q, t in (("body_position", exu.OutputVariableType.Position),
                                 ("body_acceleration", exu.OutputVariableType.Acceleration))}
-        mbs.Assemble()
+        mbs.Assemble()      # before the static solve: assembling resets the initial state
+        if not mbs.SolveStatic(static_settings(), updateInitialValues=True):
+            raise RuntimeError("full vehicle: static equilibrium not found")
+        i0 = mbs.GetNodeODE2Index(self.builder.node(self.chassis))
+        v = np.zeros(len(mbs.systemData.GetODE2Coordinates_t(exu.ConfigurationType.Initial)))
+        v[i0:i0 + 3] = body_velocity_mps
         mbs.systemData.SetODE2Coordinates_t(v, exu.ConfigurationType.Initial)
         ss = exu.SimulationSettings()
         ti = ss.timeIntegration
@@ -126,7 +124,7 @@ class FullVehicle:
         ti.newton.useModifiedNewton = True
         ss.solution.file.write = False
         ss.solution.sensors.writePeriod = 0.0
-        ss.linearSolverType = exu.LinearSolverType.EigenSparse if sparse else exu.LinearSolverType.EXUdense
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse if sparse else exu.LinearSolverType.EXUdense
         wall = _time.perf_counter()
         if not mbs.SolveDynamic(ss):
             raise RuntimeError("full vehicle: time integration failed")

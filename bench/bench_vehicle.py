@@ -1,0 +1,39 @@
+"""Time the full BMW e39 model (chassis, McPherson front with steering, integral multilink rear; 147
+ODE2 coordinates, 158 constraints): simulated seconds per wall second of a free body vibration from
+static equilibrium (wheels braked on point-spring tyres), generalized-alpha at a fixed step, with the
+sparse and the dense linear solver; plus the time of the static equilibrium and the eigen-analysis.
+The rolling tyres are not in yet (see the issue), so this is the structural cost the tyres add to.
+Usage:
+    python bench/bench_vehicle.py [--step-ms 1.0] [--t-end 2.0]
+"""
+import argparse
+import time
+
+from nu_exudyn.vehicle.assembly import FullVehicle
+from nu_exudyn.vehicle.eigen import modes
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--step-ms", type=float, default=1.0)
+    ap.add_argument("--t-end", type=float, default=2.0)
+    a = ap.parse_args(argv)
+    t0 = time.perf_counter()
+    fv = FullVehicle(rolling=True)
+    t1 = time.perf_counter()
+    fv.static_equilibrium()
+    t2 = time.perf_counter()
+    f = modes(fv)
+    t3 = time.perf_counter()
+    print(f"build (incl. K&C preload) {t1 - t0:6.2f} s   static {t2 - t1:6.2f} s   eigen {t3 - t2:6.2f} s")
+    print("modes: " + ", ".join(f"{k} {v:.2f} Hz" for k, v in f.items()))
+    for sparse in (True, False):
+        r = FullVehicle(rolling=True).free_vibration(t_end_s=a.t_end, step_s=a.step_ms / 1e3, sparse=sparse)
+        m = r.meta
+        steps = int(round(a.t_end / (a.step_ms / 1e3)))
+        print(f"{'EigenSparse' if sparse else 'dense      '} h = {a.step_ms} ms: {m['wall_s']:6.2f} s wall for "
+              f"{a.t_end} s, {steps / m['wall_s']:7.0f} steps/s, simulated/wall = {m['sim_per_wall']:.2f}")
+
+
+if __name__ == "__main__":
+    main()
