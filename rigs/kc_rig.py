@@ -46,32 +46,25 @@ def main(argv=None):
 
 
 def _tune(car, axle):
-    from nu_exudyn.vehicle.tuning import tune, apply, FRONT_FREE
-    if axle != "front":
-        print("kc_rig.py: error: --tune: only the front axle has a tuning set so far", file=sys.stderr)
-        return 2
-    ref = _reference()
-    targets = {}
-    for q, rid in REFERENCE_IDS.items():
-        key = f"{TABLE[axle]}_{rid}"
-        if key in ref.index and q != "toe-in per lateral force":
-            targets[q] = float(ref.loc[key, "value"])
+    from nu_exudyn.vehicle.tuning import tune, apply, FREE
 
     def rates_of(c):
         return {q: v for _, q, v, _ in KCRig(c, axle=axle).rates()}
 
-    u, rates, sol = tune(car, targets, rates_of)
-    tuned = apply(car, FRONT_FREE, u)
-    for f, x in zip(FRONT_FREE, u):
-        print(f"{f.name:>18}: {math.exp(x):.4f} x tabled" if f.kind == "rate" else f"{f.name:>18}: {1e3 * x:+.2f} mm")
+    produced = rates_of(car)
+    ref = _reference()
+    targets = {q: float(ref.loc[f"{TABLE[axle]}_{rid}", "value"]) for q, rid in REFERENCE_IDS.items()
+               if q in produced and f"{TABLE[axle]}_{rid}" in ref.index}
+    u, rates, sol = tune(car, targets, rates_of, axle=axle)
+    for f, x in zip(FREE[axle], u):
+        print(f"{f.name:>22}: {math.exp(x):.4f} x tabled" if f.kind == "rate" else f"{f.name:>22}: {1e3 * x:+.2f} mm")
     for q, t in targets.items():
         print(f"{q:>30}: {rates[q]:.4g} (target {t:g}, {100 * (rates[q] / t - 1):+.1f} %)")
-    hp = tuned.front.hardpoints
-    for n in ("tierod_outer", "tierod_inner", "lca_front", "lca_rear"):
-        print(f"{n} = [{', '.join(f'{v:.5f}' for v in hp.left(n))}]")
-    print(f"bushing_ky_N_per_m = {tuned.front.bushing.stiffness[1][1]:.4g}")
-    print(f"arb_rate_N_per_m = {tuned.front.springs.arb_rate_N_per_m:.5g}")
-    print(f"steering_compliance_rate_rack_N_per_m = {tuned.steering.compliance_rate_rack_N_per_m:.4g}")
+    tuned = apply(car, FREE[axle], u, axle)
+    before, after = getattr(car, axle).hardpoints, getattr(tuned, axle).hardpoints
+    for n in after.names:
+        if (after.left(n) != before.left(n)).any():
+            print(f"{n} = [{', '.join(f'{v:.5f}' for v in after.left(n))}]")
     return 0
 
 

@@ -96,3 +96,16 @@ def test_bad_vehicle_files_name_the_key(tmp_path, text, key, what):
 def test_unknown_vehicle_name():
     with pytest.raises(InputError, match="unknown vehicle set"):
         load_vehicle("no_such_car")
+
+
+def test_tuned_values_are_marked_and_only_applied_when_asked():
+    tabled, tuned = load_vehicle(tuned=False), load_vehicle()
+    assert tuple(tabled.front.hardpoints.left("lca_front")) == (0.09, 0.358, 0.305)    # Table A.5
+    assert tabled.front.springs.arb_rate_N_per_m == 28500.0                              # Table A.7
+    t = tuned.front.tuned
+    assert tuned.front.springs.arb_rate_N_per_m == t.arb_rate_N_per_m
+    assert tuple(tuned.front.hardpoints.left("lca_front")) == t.hardpoints.coords[t.hardpoints.names.index("lca_front")]
+    assert all(r.startswith("tab3_1_") or "section 3.2" in r for r in t.targets)
+    assert "# TUNED" in GOOD
+    # what the tuning does not name keeps its tabled value
+    assert tuple(tuned.front.hardpoints.left("strut_top")) == tuple(tabled.front.hardpoints.left("strut_top"))

@@ -1,8 +1,9 @@
 """K&C tuning, done the way the thesis recommends (p. 71: tune kinematics and compliance together) but
 with an optimiser: bounded least squares on log(value / target) over all Table 3.1 (3.2) entries at once.
 
-The free parameters are few and named (``FREE[axle]``): rates (bushing, anti-roll, rack or link mounts)
-within [1/4, 4] x their tabled values and a few hardpoint coordinates moved within +-30 mm of Tables
+The free parameters are few and named (``FREE[axle]``): rates (bushing, anti-roll, rack or link mounts;
+the rear also its spring) within ``RATE_BOUND[axle]`` x their tabled values and a few hardpoint
+coordinates moved within +-30 mm of Tables
 A.5/A.6 (the thesis itself moved the steering linkage and the bushing for the compliance steer, p. 27).
 A steep extra penalty beyond +-10 % makes the largest miss count, one-sided penalties keep the
 kinematic aims of section 3.2 that have no numbers, and a weak pull towards the tabled values keeps the
@@ -19,7 +20,7 @@ from scipy.optimize import least_squares
 from ..params.vehicle import Hardpoints
 
 HARDPOINT_BOUND_M = 0.03
-RATE_BOUND = 4.0
+RATE_BOUND = {"front": 4.0, "rear": 20.0}   # the rear's link-mount rates of Table A.7 look far off
 PRIOR_WEIGHT = 0.05
 HINGE_START = 0.10
 HINGE_WEIGHT = 10.0
@@ -45,8 +46,8 @@ FREE = {
                        "lca_front.x", "lca_front.y", "lca_rear.x"),
     "rear": (Free("bushing_kx", "rate"), Free("bushing_ky", "rate"), Free("arb_rate", "rate"),
              Free("spring_rate", "rate"), Free("rear_link_ky", "rate"), Free("leading_link_ky", "rate"))
-            + _points("rear_link_inner.x", "leading_link_inner.x", "leading_link_inner.z",
-                      "lca_rear_inner.x", "strut.y"),
+            + _points("rear_link_inner.x", "rear_link_outer.x", "leading_link_inner.x", "leading_link_outer.x",
+                      "leading_link_inner.z", "lca_rear_inner.x", "lca_rear_inner.y", "strut.y"),
 }
 FRONT_FREE = FREE["front"]
 # grouped hardpoints: "lca_inner.z" moves both inner arm joints (the front stays 5 mm above the rear, as
@@ -103,7 +104,7 @@ def tune(car, targets: dict, rates_of, axle="front", max_nfev=200):
 
     ``rates_of(car)``: quantity -> value (the K&C rig). Returns (u, rates at u, the least-squares result)."""
     free, aims = FREE[axle], AIMS[axle]
-    bounds = np.array([(-math.log(RATE_BOUND), math.log(RATE_BOUND)) if f.kind == "rate"
+    bounds = np.array([(-math.log(RATE_BOUND[axle]), math.log(RATE_BOUND[axle])) if f.kind == "rate"
                        else (-HARDPOINT_BOUND_M, HARDPOINT_BOUND_M) for f in free]).T
     scale = np.array([1.0 if f.kind == "rate" else HARDPOINT_BOUND_M for f in free])
 
