@@ -10,6 +10,8 @@ REQUIRED = {
     "frf-axle-height": {"speed_mps", "freq_hz", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
     "frf-runout": {"speed_kmh", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
     "fixed-axle-tyre-models": {"tyre_model", "speed_kmh", "Fx_pp_N", "Fz_pp_N", "Fx_h1_N", "Fz_h1_N"},
+    "kc-front": {"test", "quantity", "value", "unit", "target", "target_source"},
+    "kc-rear": {"test", "quantity", "value", "unit", "target", "target_source"},
     "ch5-runout": CH5, "ch5-stiffness": CH5, "ch5-peak": CH5, "ch5-harmonic": CH5, "ch5-phase": CH5,
 }
 

@@ -71,3 +71,26 @@ def chapter5(df, study, summary):
 
 
 FIGURES["chapter5"] = chapter5
+
+
+def kc(df, study, summary):
+    """Each K&C quantity that has a thesis target, as model / target, with the +-15 % band."""
+    rows = df[df["target"].notna() & (df["status"] == "ok")]
+    fig, ax = plt.subplots(figsize=(7, 0.45 * max(len(rows), 3) + 1.2))
+    ratio = rows["value"] / rows["target"]
+    labels = [f"{q} [{u}]: {v:.3g} vs {t:.3g}" for q, u, v, t in
+              zip(rows["quantity"], rows["unit"], rows["value"], rows["target"])]
+    colors = ["C2" if abs(r - 1) <= 0.15 else "C3" for r in ratio]
+    ax.barh(range(len(rows)), ratio, color=colors)
+    ax.axvspan(0.85, 1.15, color="grey", alpha=0.2, label="thesis target +-15 %")
+    ax.axvline(1.0, color="k", lw=0.8)
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels(labels, fontsize=7)
+    ax.set_xlabel("model / thesis value [-] (green: within 15 %)")
+    ax.legend(fontsize=7)
+    ax.set_title(f"{study.title}\n(redoes thesis {study.figure})", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+FIGURES["kc"] = kc

@@ -34,6 +34,7 @@ class Study:
     models: tuple = ()                      # chapter 5: vehicle models compared (fixed_axle, quarter_car, ...)
     nonuniformity_names: tuple = ()         # chapter 5: names from vehicle/nonuniformity/catalogue.toml
     phases_rad: tuple = (None,)             # chapter 5: stiffness-variation phases theta (None: as catalogued)
+    axle: str = ""                          # kc: front | rear
 
     def grid(self, quick: bool):
         if self.kind == "frf_axle_height":
@@ -61,6 +62,10 @@ class Study:
             for name in {p.strip() for n in self.nonuniformity_names for p in n.split("+")}:
                 if "file" in cat.get(name, {}):
                     files.append(catalogue_dir() / cat[name]["file"])
+        if self.kind == "kc":
+            from ..paths import vehicle_dir
+            files += [vehicle_dir() / "bmw_e39.toml", vehicle_dir() / "dampers" / "front_mcpherson.csv",
+                      vehicle_dir() / "dampers" / "rear_multilink.csv"]
         if "quarter_car" in self.models:
             from ..paths import vehicle_dir
             import tomllib
@@ -113,6 +118,12 @@ STUDIES = {s.name: s for s in [
           nonuniformity=Nonuniformity.first_harmonic_runout(0.9e-3),
           tyre_models=("single_point", "rigid_ring"),
           speeds_kmh=_grid(2.0, 150.0, 2.0), quick_speeds_kmh=(10.0, 40.0, 80.0, 120.0, 150.0)),
+    Study(name="kc-front", figure="Table 3.1, Figs. 3.9, 3.10",
+          title="K&C rig, McPherson front: five tests and the full car eigenmodes",
+          kind="kc", tyre="radial_vehicle", axle="front"),
+    Study(name="kc-rear", figure="Table 3.2, Figs. 3.15, 3.16",
+          title="K&C rig, integral multilink rear (not yet tuned, see the data file)",
+          kind="kc", tyre="radial_vehicle", axle="rear"),
     _ch5("ch5-runout", "Fig. 5.4", "Radial runout 0.9 mm: force variations at the wheel-hub joint", ("runout",)),
     _ch5("ch5-stiffness", "Fig. 5.6", "Radial stiffness variation tuned to 180 N fixed-axle amplitude",
          ("stiffness",)),

@@ -91,6 +91,11 @@ def run_study(study: Study, quick: bool = False, jobs: int | None = None,
         for i, col in reversed(list(enumerate(("model", "tyre_model", "nonuniformity", "phase_rad", "speed_kmh")))):
             df.insert(0, col, [p[i] for p in grid])
         df["phase_rad"] = df["phase_rad"].astype(float)
+    elif study.kind == "kc":
+        from ..rigs.kc import run_kc
+        df = run_kc(study.axle, quick)
+        df.insert(0, "error", "")
+        df.insert(0, "status", "ok")
     elif study.kind == "fixed_axle_tyre_models":
         rows = map_points(partial(_tyre_model_point, law, Iw), grid, jobs, study.name, progress)
         df = pd.DataFrame(rows)
