@@ -5,6 +5,7 @@ Subcommands are a registry of ``Command(name, help, add_arguments, run)``: a new
 pair and one line in COMMANDS.
 """
 import argparse
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 import sys
@@ -72,24 +73,30 @@ def _study_args(p):
     p.add_argument("--tyre", default=None, help="tyre set name or path to a .toml (overrides the study's)")
 
 
-def _setup(args, n_studies):
+@contextmanager
+def _session(args, n_studies):
+    """(cache, jobs, progress) for a run; a dask client is closed when the run ends."""
     from .pipeline.cache import ResultCache, default_cache_dir
     from .pipeline.executor import DaskBackend
     from .pipeline.progress import Progress
     cache = ResultCache(args.cache_dir or default_cache_dir(args.out))
     jobs = DaskBackend(args.scheduler) if args.scheduler else args.jobs
-    return cache, jobs, Progress(n_studies)
+    try:
+        yield cache, jobs, Progress(n_studies)
+    finally:
+        if hasattr(jobs, "close"):
+            jobs.close()
 
 
 def _meta(args, jobs):
-    from .pipeline.cache import _versions
-    return {"quick": args.quick, "jobs": getattr(jobs, "address", jobs), "versions": _versions()}
+    from .pipeline.cache import versions
+    return {"quick": args.quick, "jobs": getattr(jobs, "address", jobs), "versions": versions()}
 
 
 def cmd_study(args) -> int:
     from .pipeline.runner import run_studies
-    cache, jobs, progress = _setup(args, 1)
-    [run] = run_studies([args.name], args.out, args.quick, jobs, cache, args.no_cache, progress, args.tyre)
+    with _session(args, 1) as (cache, jobs, progress):
+        [run] = run_studies([args.name], args.out, args.quick, jobs, cache, args.no_cache, progress, args.tyre)
     return EXIT_STUDY_FAILED if run.failed else EXIT_OK
 
 
@@ -98,10 +105,10 @@ def cmd_all(args) -> int:
     from .report.html import write_report
     from .report.numbers import read_numbers
     from .studies import STUDIES
-    cache, jobs, progress = _setup(args, len(STUDIES))
     previous = read_numbers(args.out)
-    runs = run_studies(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress)
-    paths = write_report(args.out, runs, previous, pdf=not args.no_pdf, meta=_meta(args, jobs))
+    with _session(args, len(STUDIES)) as (cache, jobs, progress):
+        runs = run_studies(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress)
+        paths = write_report(args.out, runs, previous, pdf=not args.no_pdf, meta=_meta(args, jobs))
     print("report: " + ", ".join(str(p) for k, p in paths.items() if k != "numbers"))
     return EXIT_STUDY_FAILED if any(r.failed for r in runs) else EXIT_OK
 
@@ -109,10 +116,10 @@ def cmd_all(args) -> int:
 def cmd_nightly(args) -> int:
     from .pipeline.nightly import StudyFailed, nightly
     from .studies import STUDIES
-    cache, jobs, progress = _setup(args, len(STUDIES))
     try:
-        runs, entry = nightly(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress,
-                              pdf=not args.no_pdf, meta=_meta(args, jobs))
+        with _session(args, len(STUDIES)) as (cache, jobs, progress):
+            runs, entry = nightly(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress,
+                                  pdf=not args.no_pdf, meta=_meta(args, jobs))
     except StudyFailed as exc:
         print(f"nu-report: nightly: {exc}; the last report is kept", file=sys.stderr)
         return EXIT_STUDY_FAILED

@@ -11,10 +11,13 @@ ROOT = __import__("pathlib").Path(__file__).resolve().parents[2]
 
 @pytest.fixture(scope="session")
 def quick_report(tmp_path_factory):
-    """`nu-report all --quick` once: (out folder, exit code)."""
-    base = tmp_path_factory.mktemp("quick")
-    out = base / "reports"
-    rc = main(["all", "--quick", "--jobs", "2", "--out", str(out), "--cache-dir", str(base / "cache")])
+    """`nu-report all --quick` once: (out folder, exit code).
+
+    The cache is the session's shared one (where tests/test_cli.py's run puts it by default), so the
+    quick grids are simulated once per test session, not twice."""
+    out = tmp_path_factory.mktemp("quick") / "reports"
+    cache = tmp_path_factory.getbasetemp() / ".nu_cache"
+    rc = main(["all", "--quick", "--jobs", "2", "--out", str(out), "--cache-dir", str(cache)])
     return out, rc
 
 

@@ -93,6 +93,7 @@ def test_every_study_has_section_figure_and_table(quick_report, capsys):
         assert data and data[0]["rows"] >= 3, f"{name}: no table"
         text = " ".join(sec["text"])
         assert redoes(STUDIES[name].figure) in text and "Thesis numbers beside ours" in text
+        assert "figure could not be drawn" not in text, name
 
 
 def test_side_by_side_figures_are_not_empty(quick_report):

@@ -87,3 +87,16 @@ def test_sigterm_midway_leaves_previous_report(tmp_path, small):
     assert after == before
     assert "n-runout" in (out / "index.html").read_text()
     assert not list(tmp_path.glob(".reports.*")), "build folder left behind"
+
+
+def test_failed_study_keeps_previous_report(tmp_path, small, monkeypatch):
+    from nu_exudyn.pipeline.nightly import StudyFailed
+    out = tmp_path / "reports"
+    _nightly(small, out, tmp_path / "cache", 1)
+    before = (out / "index.html").read_bytes()
+    broken = replace(STUDIES["n-runout"], name="n-broken", quick_speeds_kmh=(-5.0, -10.0))  # V < 0 cannot roll
+    monkeypatch.setitem(STUDIES, broken.name, broken)
+    with pytest.raises(StudyFailed, match="n-broken"):
+        _nightly(small + [broken.name], out, tmp_path / "cache", 2)
+    assert (out / "index.html").read_bytes() == before
+    assert not list(tmp_path.glob(".reports.*"))

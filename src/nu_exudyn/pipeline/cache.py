@@ -50,7 +50,7 @@ def _file_id(path: Path) -> str:
         return str(path)
 
 
-def _versions() -> dict:
+def versions() -> dict:
     import exudyn
     import numpy
     import scipy
@@ -63,7 +63,7 @@ def key_parts(study, quick: bool, tyre=None) -> dict:
     from ..rigs.fixed_axle import SolverSettings
     files = {_file_id(p): hashlib.sha256(Path(p).read_bytes()).hexdigest() for p in study.parameter_files(tyre)}
     return {"study": repr(study), "grid": repr(study.grid(quick)), "tyre_override": None if tyre is None else str(tyre),
-            "parameter_files": files, "versions": _versions(), "solver": SolverSettings().as_dict()}
+            "parameter_files": files, "versions": versions(), "solver": SolverSettings().as_dict()}
 
 
 def cache_key(study, quick: bool, tyre=None) -> tuple[str, dict]:

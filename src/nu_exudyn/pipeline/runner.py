@@ -22,8 +22,9 @@ class StudyRun:
 
     @property
     def failed(self) -> bool:
-        """A study failed when none of its points ran (partial failures are reported, not fatal)."""
-        return self.summary["failed_points"] == self.summary["points"]
+        """A study failed when none of its points ran or its figure could not be drawn (partial
+        failures are reported, not fatal)."""
+        return self.summary["failed_points"] == self.summary["points"] or "figure_error" in self.summary
 
 
 def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | None = None,
@@ -56,13 +57,26 @@ def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | No
 
 def write_study(out: Path, run: StudyRun) -> Path:
     """OUT/NAME/{data.csv, figure.png, summary.json}, atomically."""
-    from ..report.figures import study_figure, save
+    from ..report.figures import save, study_figure
     final = Path(out) / run.study.name
     with atomic_dir(final) as tmp:
         run.df.to_csv(tmp / "data.csv", index=False)
-        save(study_figure(run.df, run.study, run.summary), tmp / "figure.png")
+        try:
+            fig = study_figure(run.df, run.study, run.summary)
+        except Exception as exc:  # noqa: BLE001 - one study's broken figure must not sink the report
+            run.summary["figure_error"] = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:300]
+            fig = _placeholder(run.summary["figure_error"])
+        save(fig, tmp / "figure.png")
         write_json(tmp / "summary.json", run.summary)
     return final
+
+
+def _placeholder(message: str):
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 1.5))
+    ax.axis("off")
+    ax.text(0.01, 0.5, f"figure failed: {message}", fontsize=8, wrap=True, va="center")
+    return fig
 
 
 def run_studies(names, out: Path, quick: bool, jobs=None, cache: ResultCache | None = None,

@@ -2,15 +2,16 @@
 nonlinear rig, failed points and the thesis's numbers beside ours."""
 import numpy as np
 
-from .columns import axes, label_of, linear_pairs, unit_of
+from .columns import axes, curves, label_of, linear_pairs, unit_of
 
-PREFERRED = ("Fx_pp_N", "Fz_pp_N")      # what a reader of a force-variation figure looks for first
+PREFERRED = ("Fx_pp_N", "Fz_pp_N")
+MAX_CURVES = 4                          # beyond this a caption summarises instead of listing each curve      # what a reader of a force-variation figure looks for first
 
 
 def _fmt(v) -> str:
     if isinstance(v, str):
         return v
-    return f"{v:.3g}" if abs(v) < 1e4 else f"{v:.0f}"
+    return f"{v:.3g}" if abs(v) < 100 else f"{v:.0f}"
 
 
 def _with_unit(v, col) -> str:
@@ -46,22 +47,36 @@ def agreement(df, nonlinear, linear) -> str:
             f"{100 * dev.max():.2g} % at most")
 
 
+def _over_curves(groups, col, x) -> str:
+    """Many curves: where the largest and smallest peaks of ``col`` lie."""
+    peaks = [(g[col].max(), label, g.loc[g[col].idxmax(), x]) for label, g in groups if g[col].notna().any()]
+    hi, lo = max(peaks), min(peaks)
+    name = label_of(col).split(" [")[0]
+    return (f"over the {len(groups)} curves, the largest {name} is {_with_unit(hi[0], col)} ({hi[1]}, "
+            f"{x.split('_')[0]} = {_with_unit(hi[2], x)}) and the smallest peak {_with_unit(lo[0], col)} ({lo[1]})")
+
+
 def caption(df, study, summary: dict, comparisons: list) -> str:
     ok = df[df["status"] == "ok"]
-    x, group = axes(df)
+    x, groups = axes(df)
     parts = [f"{redoes(study.figure)}, with tyre set {summary.get('tyre', study.tyre)} over "
              f"{len(df)} operating points"]
     if x is not None and len(ok):
-        pairs = linear_pairs(ok)
+        pairs = [p for p in linear_pairs(ok) if unit_of(p[0]) != "rad"]   # phases: no spans, no % apart
         cols = [c for c in PREFERRED if c in ok.columns] + [p[0] for p in pairs]
-        cols = list(dict.fromkeys(cols))[:3] or [c for c in ok.columns if unit_of(c) and c not in (x, group)][:1]
-        groups = ok.groupby(group, sort=False) if group else [(None, ok)]
-        for gval, g in groups:
-            where = f"at {group.split('_')[0]} = {_with_unit(gval, group)}: " if group else ""
-            texts = [t for t in (_extent(g, c, x) for c in cols) if t]
-            if texts:
-                parts.append(where + "; ".join(texts))
+        cols = list(dict.fromkeys(cols))[:3] or [c for c in ok.columns if unit_of(c) and c != x and c not in groups][:1]
+        groups = curves(ok)
+        if len(groups) <= MAX_CURVES:
+            for label, g in groups:
+                where = f"at {label}: " if label else ""
+                texts = [t for t in (_extent(g, c, x) for c in cols) if t]
+                if texts:
+                    parts.append(where + "; ".join(texts))
+        else:
+            parts += [_over_curves(groups, c, x) for c in cols]
         parts += [t for t in (agreement(ok, nl, lin) for nl, lin in pairs) if t]
+    if "figure_error" in summary:
+        parts.append(f"the figure could not be drawn: {summary['figure_error']}")
     failed = len(df) - len(ok)
     parts.append(f"{failed} point(s) failed (listed below)" if failed else "every point ran")
     for c in comparisons:
@@ -70,6 +85,6 @@ def caption(df, study, summary: dict, comparisons: list) -> str:
                          "no number of ours answers it yet")
         else:
             parts.append(f"{c.quantity}: thesis {_fmt(c.thesis)} {c.unit}, ours {_fmt(c.ours)} {c.unit} "
-                         f"({c.ours_label}), {100 * c.rel_dev:.1f} % apart, {c.verdict} "
-                         f"within {100 * c.rel_tol:.0f} %")
+                         f"({c.ours_label}), {100 * c.rel_dev:.1f} % apart: {c.verdict} "
+                         f"(tolerance {100 * c.rel_tol:.0f} %)")
     return ". ".join(p[0].upper() + p[1:] for p in parts) + "."

@@ -28,13 +28,39 @@ def label_of(col: str) -> str:
     return f"{col} [{unit}]" if unit else col
 
 
-def axes(df) -> tuple[str | None, str | None]:
-    """(x, group): the swept column and, for 2-D grids, the column that splits it into curves."""
-    present = [a for a in AXES if a in df.columns and df[a].nunique() > 1]
-    if not present:
-        return None, None
-    labels = [c for c in df.columns if c not in META and not is_numeric_dtype(df[c]) and 1 < df[c].nunique() <= 12]
-    return present[0], (labels + present[1:] + [None])[0]
+def axes(df) -> tuple[str | None, list]:
+    """(x, groups): the swept column, and the other grid columns that split it into curves.
+
+    The study runners put the grid columns first, before ``status``; among those, x is the first of
+    AXES that varies, and every other varying one (tyre model, phase, another speed) is a group.
+    """
+    cols = list(df.columns)
+    grid = cols[: cols.index("status")] if "status" in cols else [c for c in cols if c in AXES]
+    varying = [c for c in grid if df[c].nunique() > 1]
+    x = next((a for a in AXES if a in varying), None)
+    if x is None:
+        x = next((c for c in reversed(varying) if is_numeric_dtype(df[c])), None)
+    return x, [c for c in varying if c != x]
+
+
+def _value(v, col) -> str:
+    if isinstance(v, str):
+        return v
+    unit = unit_of(col)
+    return f"{v:g} {unit}".strip()
+
+
+def curves(df):
+    """[(label, rows)] one per combination of the group columns ("" for a 1-D sweep)."""
+    _, groups = axes(df)
+    if not groups:
+        return [("", df)]
+    out = []
+    for vals, sub in df.groupby(groups, sort=False):
+        vals = vals if isinstance(vals, tuple) else (vals,)
+        out.append((", ".join(f"{g.split('_')[0] if unit_of(g) else g} = {_value(v, g)}"
+                              for g, v in zip(groups, vals)), sub))
+    return out
 
 
 def linear_pairs(df) -> list[tuple[str, str]]:
@@ -51,8 +77,8 @@ def linear_pairs(df) -> list[tuple[str, str]]:
 
 
 def result_columns(df, limit: int = 8) -> list[str]:
-    x, group = axes(df)
-    first = [c for c in (x, group) if c]
+    x, groups = axes(df)
+    first = groups + ([x] if x else [])
     paired = [c for pair in linear_pairs(df) for c in pair]
     rest = [c for c in df.columns if c not in META and c not in first and c not in paired
             and not HIGHER_HARMONIC.search(c) and is_numeric_dtype(df[c]) and not is_bool_dtype(df[c])]
@@ -62,8 +88,7 @@ def result_columns(df, limit: int = 8) -> list[str]:
 
 def sample_rows(df, n: int = 12):
     """Evenly spaced rows (per group for 2-D grids), first and last included."""
-    _, group = axes(df)
-    parts = [g for _, g in df.groupby(group, sort=False)] if group else [df]
+    parts = [g for _, g in curves(df)]
     per = max(2, n // len(parts))
     picks = []
     for g in parts:

@@ -2,7 +2,7 @@
 several models, and phase combinations. Built from whatever studies share an axis and a result column."""
 import matplotlib.pyplot as plt
 
-from .columns import axes, label_of, unit_of
+from .columns import curves, label_of, unit_of
 from .structure import part_of
 
 X = "speed_kmh"
@@ -17,10 +17,7 @@ def _label(run):
 def _curves(run):
     """(label, ok rows) per curve: one per value of the study's group column (e.g. tyre model)."""
     ok = run.df[run.df["status"] == "ok"]
-    _, group = axes(run.df)
-    if group is None or group == X:
-        return [(_label(run), ok)]
-    return [(f"{_label(run)}, {group} = {g}", sub) for g, sub in ok.groupby(group, sort=False)]
+    return [(f"{_label(run)}, {label}" if label else _label(run), sub) for label, sub in curves(ok)]
 
 
 def _usable(runs):

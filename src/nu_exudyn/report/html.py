@@ -10,7 +10,7 @@ import jinja2
 
 from ..paths import templates_dir
 from .captions import agreement, caption, redoes
-from .columns import axes, label_of, linear_pairs, result_columns, sample_rows
+from .columns import axes, label_of, linear_pairs, result_columns, sample_rows, unit_of
 from .crossfig import comparison_figures
 from .figures import save
 from .numbers import changed, reported_numbers
@@ -33,8 +33,8 @@ def _fig_b64(fig) -> str:
 def _section(run, out: Path, ref_rows) -> dict:
     df, study, summary = run.df, run.study, run.summary
     comps = comparisons_for(study, summary, ref_rows)
-    x, group = axes(df)
-    keys = [c for c in (group, x) if c]
+    x, groups = axes(df)
+    keys = groups + ([x] if x else [])
     cols = result_columns(df)
     rows = sample_rows(df).to_dict(orient="records") if len(df) else []
     failed = df[df["status"] != "ok"]
@@ -44,7 +44,8 @@ def _section(run, out: Path, ref_rows) -> dict:
             "caption": caption(df, study, summary, comps), "columns": cols, "keys": keys,
             "labels": {c: label_of(c) for c in cols}, "rows": rows,
             "failed": failed[keys + ["error"]].to_dict(orient="records") if len(failed) else [],
-            "agreement": [t for t in (agreement(ok, a, b) for a, b in linear_pairs(ok)) if t] if len(ok) else [],
+            "agreement": [t for t in (agreement(ok, a, b) for a, b in linear_pairs(ok) if unit_of(a) != "rad") if t]
+                      if len(ok) else [],
             "scalars": {k: v for k, v in summary.items() if isinstance(v, float) and k != "wall_s"}}
 
 
@@ -68,7 +69,8 @@ def build_document(runs, out: Path, previous: dict | None = None, meta: dict | N
         "agree": [c for c in comps if c.verdict == "agrees"],
         "differ": [c for c in comps if c.verdict == "differs"],
         "open": [c for c in comps if c.verdict == "not computed"],
-        "failed_studies": [s for s in sections.values() if s["summary"]["failed_points"]],
+        "failed_studies": [s for s in sections.values()
+                           if s["summary"]["failed_points"] or "figure_error" in s["summary"]],
         "changes": None if previous is None else changed(previous, numbers),
         "numbers": numbers,
         "wall_s": sum(r.summary["wall_s"] for r in runs),

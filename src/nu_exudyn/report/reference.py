@@ -24,6 +24,12 @@ COUNTERPARTS = {
         ("frf-axle-height", "linear_peak_hz_at_10mps", "eq. 4.26, 10 m/s"),
         ("frf-axle-height", "linear_peak_hz_at_40mps", "eq. 4.26, 40 m/s"),
     ],
+    **{ref: [("ch5-runout", f"quarter_car_{tm}_{key}", f"quarter car, {tm.replace('_', '-')} tyre")
+             for tm in ("single_point", "rigid_ring")]
+       for ref, key in [("ch5_bounce_freq", "bounce_hz"), ("ch5_bounce_speed", "bounce_speed_kmh"),
+                        ("ch5_wheel_hop_freq", "wheel_hop_hz"), ("ch5_wheel_hop_speed", "wheel_hop_speed_kmh")]},
+    "ch5_cfza": [("ch5-stiffness", "cfza_for_180N_N_per_m", "CFza giving 180 N on the fixed axle"),
+                 ("ch5-phase", "cfza_for_180N_N_per_m", "CFza giving 180 N on the fixed axle")],
 }
 
 
