@@ -72,3 +72,10 @@ def test_quarter_car_script(tmp_path):
     assert "Fz amplitude" in proc.stdout
     bad = _run([str(ROOT / "rigs" / "quarter_car.py"), "--nonuniformity", "wobble"], tmp_path)
     _assert_clean_error(bad, "wobble")
+
+
+def test_diagnose_is_a_nu_report_command(tmp_path):
+    proc = _run(["-m", "nu_exudyn.cli", "diagnose", str(tmp_path / "missing.csv"), "--tyre", "bias_ply",
+                 "--out", str(tmp_path / "d")], tmp_path)
+    _assert_clean_error(proc, "missing.csv")
+    assert not (tmp_path / "d").exists()

@@ -127,6 +127,16 @@ def cmd_nightly(args) -> int:
     return EXIT_OK
 
 
+def _diagnose_args(p):
+    from .diagnose.cli import _configure
+    _configure(p)
+
+
+def cmd_diagnose(args) -> int:
+    from .diagnose.cli import run
+    return run(args)
+
+
 @dataclass(frozen=True)
 class Command:
     name: str
@@ -141,6 +151,8 @@ COMMANDS = [
     Command("all", "run every study (cached) and write OUT/index.html and OUT/report.pdf", _report_options, cmd_all),
     Command("nightly", "rerun what changed, swap in the new report atomically, keep OUT/history/",
             _report_options, cmd_nightly),
+    Command("diagnose", "measured uniformity data in: what the simulation gets wrong, the cause, the gain",
+            _diagnose_args, cmd_diagnose),
 ]
 
 
