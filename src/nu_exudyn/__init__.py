@@ -11,11 +11,16 @@ from .params.nonuniformity_data import load_force_profile, runout_from_force_pro
 from .rigs.fixed_axle import (FixedAxleRig, SolverSettings, steady_rolling, steady_state, axle_excitation,
                               make_rig)
 from .rigs.quarter_car import QuarterCarRig
+from .params.vehicle import load_vehicle
+from .models.magic_formula import MagicFormulaTyre
+from .rigs.kc import KCRig, run_kc
+from .vehicle.assembly import FullVehicle
 from .studies import Study, STUDIES, get_study, run_study
 
 __version__ = "0.1.0"
 
 __all__ = ["InputError", "TyreParams", "load_tyre", "tyre_names", "Harmonic", "RunoutProfile",
            "Nonuniformity", "ContactLaw", "FixedAxleRig", "SolverSettings", "steady_rolling",
-           "axle_excitation", "make_rig", "steady_state", "QuarterCarRig", "TYRE_MODELS", "check_tyre_model", "load_force_profile",
+           "axle_excitation", "make_rig", "steady_state", "QuarterCarRig",
+           "load_vehicle", "MagicFormulaTyre", "KCRig", "run_kc", "FullVehicle", "TYRE_MODELS", "check_tyre_model", "load_force_profile",
            "runout_from_force_profile", "named_nonuniformity", "Study", "STUDIES", "get_study", "run_study", "__version__"]
