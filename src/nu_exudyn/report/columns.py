@@ -79,6 +79,8 @@ def linear_pairs(df) -> list[tuple[str, str]]:
 def result_columns(df, limit: int = 8) -> list[str]:
     x, groups = axes(df)
     first = groups + ([x] if x else [])
+    if x is None:       # a table of named results (K&C): its text columns say what each number is
+        first += [c for c in df.columns if c not in META and not is_numeric_dtype(df[c])][:3]
     paired = [c for pair in linear_pairs(df) for c in pair]
     rest = [c for c in df.columns if c not in META and c not in first and c not in paired
             and not HIGHER_HARMONIC.search(c) and is_numeric_dtype(df[c]) and not is_bool_dtype(df[c])]

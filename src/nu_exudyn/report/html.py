@@ -32,7 +32,7 @@ def _fig_b64(fig) -> str:
 
 def _section(run, out: Path, ref_rows) -> dict:
     df, study, summary = run.df, run.study, run.summary
-    comps = comparisons_for(study, summary, ref_rows)
+    comps = comparisons_for(study, summary, ref_rows, df)
     x, groups = axes(df)
     keys = groups + ([x] if x else [])
     cols = result_columns(df)

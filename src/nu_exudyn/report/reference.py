@@ -85,13 +85,24 @@ def _tolerance(row) -> float:
     return REL_TOL_APPROX if any(w in text for w in APPROX_WORDS) else REL_TOL
 
 
-def comparisons_for(study, summary: dict, rows: list[dict]) -> list[Comparison]:
+def _from_table(df, row) -> list:
+    """A study table of (quantity, value, target, target_source) rows answers a reference row whose
+    source and value it names as its target."""
+    if df is None or not {"quantity", "value", "target", "target_source"} <= set(df.columns):
+        return []
+    hits = df[(df["target_source"] == row["source"]) & (df["status"] == "ok")]
+    return [(str(r["quantity"]), r["value"]) for _, r in hits.iterrows()
+            if math.isclose(float(r["target"]), float(row["value"]), rel_tol=1e-9)]
+
+
+def comparisons_for(study, summary: dict, rows: list[dict], df=None) -> list[Comparison]:
     """Every reference row citing this study's figures, with our number(s) where we compute one."""
     figs = cited(study.figure)
     out = []
     for row in rows:
         ours = [(k.split("@", 1)[1] if "@" in k else "", summary[k]) for k in summary
                 if k == row["id"] or k.startswith(row["id"] + "@")]
+        ours += _from_table(df, row)
         ours += [(label, summary[key]) for name, key, label in COUNTERPARTS.get(row["id"], [])
                  if name == study.name and key in summary]
         if not ours and not (figs & cited(row["source"])):
