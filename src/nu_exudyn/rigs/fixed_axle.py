@@ -27,7 +27,7 @@ class SolverSettings:
 
     relative_tolerance: float = 1e-7
     absolute_tolerance: float = 1e-10
-    steps_per_period_max: float = 40.0    # cap on the step: the period of the highest significant
+    steps_per_period_max: float = 25.0    # cap on the step: the period of the highest significant
                                           # excitation order / this (states are resampled by angle)
     max_step_s: float = 1e-3              # and never more than this (resolves the ~50 Hz wheel mode)
 

@@ -80,15 +80,17 @@ class Study:
 _SPEEDS = _grid(1.0, 150.0, 1.0)   # V = 0 does not roll: the sweep starts at 1 km/h
 # chapter 5: 1 km/h steps where body bounce lives (~9 km/h), 5 km/h above
 _CH5_SPEEDS = _grid(1.0, 20.0, 1.0) + _grid(25.0, 150.0, 5.0)
+# the studies that compare non-uniformity types: 2 km/h steps suffice below 20 km/h
+_CH5_SPEEDS_COARSE = _grid(2.0, 20.0, 2.0) + _grid(25.0, 150.0, 5.0)
 _CH5_QUICK = (30.0, 80.0, 140.0)
 _CH5_MODELS = ("fixed_axle", "quarter_car")
 _TYRE_MODELS = ("single_point", "rigid_ring")
 
 
-def _ch5(name, figure, title, names, phases=(None,)):
+def _ch5(name, figure, title, names, phases=(None,), speeds=_CH5_SPEEDS_COARSE):
     return Study(name=name, figure=figure, title=title, kind="chapter5", tyre="radial_vehicle",
                  models=_CH5_MODELS, tyre_models=_TYRE_MODELS, nonuniformity_names=names, phases_rad=phases,
-                 speeds_kmh=_CH5_SPEEDS, quick_speeds_kmh=_CH5_QUICK)
+                 speeds_kmh=speeds, quick_speeds_kmh=_CH5_QUICK)
 _QUICK_SPEEDS = (5.0, 10.0, 20.0, 30.0, 40.0, 60.0, 80.0, 100.0, 120.0, 150.0)
 
 STUDIES = {s.name: s for s in [
@@ -124,7 +126,8 @@ STUDIES = {s.name: s for s in [
     Study(name="kc-rear", figure="Table 3.2, Figs. 3.15, 3.16",
           title="K&C rig, integral multilink rear (not yet tuned, see the data file)",
           kind="kc", tyre="radial_vehicle", axle="rear"),
-    _ch5("ch5-runout", "Fig. 5.4", "Radial runout 0.9 mm: force variations at the wheel-hub joint", ("runout",)),
+    _ch5("ch5-runout", "Fig. 5.4", "Radial runout 0.9 mm: force variations at the wheel-hub joint", ("runout",),
+         speeds=_CH5_SPEEDS),
     _ch5("ch5-stiffness", "Fig. 5.6", "Radial stiffness variation tuned to 180 N fixed-axle amplitude",
          ("stiffness",)),
     _ch5("ch5-peak", "Fig. 5.9", "Measured 'peak' profile (stand-in) scaled to 180 N", ("peak",)),
