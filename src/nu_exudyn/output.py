@@ -12,6 +12,7 @@ def atomic_dir(final: Path):
     final = Path(final)
     final.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}.", dir=final.parent))
+    tmp.chmod(0o755)    # mkdtemp makes it private; a report folder is meant to be read (served) by others
     try:
         yield tmp
     except BaseException:
