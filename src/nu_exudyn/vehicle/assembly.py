@@ -39,7 +39,12 @@ class FullVehicle:
     """The assembled car on four point-spring tyres; ``rolling``: weak horizontal tyre springs (modes of
     the moving car), else the standing car's tread stiffness (static equilibrium)."""
 
-    def __init__(self, vehicle=None, case="unloaded", tyre="radial_vehicle", preload=None, rolling=False):
+    def __init__(self, vehicle=None, case="unloaded", tyre="radial_vehicle", preload=None, rolling=False,
+                 point_tyres=True, tyre_free_radius_m=None):
+        """``point_tyres=False`` leaves the wheels without tyres (the rolling tyres of
+        :mod:`.rolling` are added instead). ``tyre_free_radius_m``: set the point springs' offset so
+        that their force is CFz (rf0 - r), the vertical law of the rolling tyre, instead of carrying the
+        design load at the design position (so the standing car settles where the rolling one would)."""
         from ..rigs.kc import KCRig   # the K&C rig sets the strut preloads (kerb position)
         self.vehicle = car = vehicle if vehicle is not None else load_vehicle()
         self.case = case
@@ -60,13 +65,16 @@ class FullVehicle:
         kz = self.tyre.CFz_N_per_m
         kh = HORIZONTAL_TYRE_RATE_N_PER_M if rolling else self.tyre.CFx_N_per_m
         design_load = self._design_tyre_loads()
+        offset = {n: (design_load[n] / kz if tyre_free_radius_m is None
+                      else tyre_free_radius_m - c.wheel_centre[2] + c.contact_point[2])
+                  for n, c in self.corners.items()}
         self.tyres = {}
-        for name, c in self.corners.items():
+        for name, c in (self.corners.items() if point_tyres else ()):
             k = np.array([kh, kh, kz])
             self.tyres[name] = self.mbs.CreateCartesianSpringDamper(
                 itemNumbers=[b.ground, c.wheel], localPosition0=list(map(float, c.contact_point)),
                 localPosition1=b.local(c.wheel, c.contact_point), stiffness=list(k),
-                damping=list(k * TYRE_DAMPING_RATIO_S), offset=[0.0, 0.0, design_load[name] / kz], show=False)
+                damping=list(k * TYRE_DAMPING_RATIO_S), offset=[0.0, 0.0, offset[name]], show=False)
         self.mbs.Assemble()
 
     def _design_tyre_loads(self) -> dict:

@@ -38,16 +38,18 @@ class Builder:
         self._ref[int(self.ground)] = np.zeros(3)
 
     # ---- bodies ----
-    def body(self, name, mass_kg, inertia_kgm2, position) -> int:
-        """A rigid body with its CoG at ``position`` (world) and a diagonal inertia about it."""
+    def body(self, name, mass_kg, inertia_kgm2, position, node_type=None) -> int:
+        """A rigid body with its CoG at ``position`` (world) and a diagonal inertia about it;
+        ``node_type`` an ``exu.NodeType`` (default: Euler parameters)."""
         base, n = name, 1
         while name in self._names:      # Exudyn item names must be unique
             n += 1
             name = f"{base}_{n}"
         self._names.add(name)
         inertia = RigidBodyInertia(mass=float(mass_kg), inertiaTensor=np.diag([float(i) for i in inertia_kgm2]))
+        extra = {} if node_type is None else {"nodeType": node_type}
         b = self.mbs.CreateRigidBody(name=name, inertia=inertia, referencePosition=list(map(float, position)),
-                                     gravity=self.gravity)
+                                     gravity=self.gravity, **extra)
         self._ref[int(b)] = np.array(position, float)
         self.total_mass_kg += float(mass_kg)
         return b

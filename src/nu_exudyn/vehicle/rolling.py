@@ -1,0 +1,225 @@
+"""Rolling tyres on the full vehicle (issue 5 item 3): one contact law, Magic Formula slips, drive/brake.
+
+Each wheel carries one tyre whose forces act on the wheel body (ISO 8855 road frame, flat road z = 0):
+
+* vertical: the package's one contact law (:class:`~nu_exudyn.models.contact.ContactLaw`, eqs.
+  4.1-4.12) at the wheel's loaded radius r (wheel centre to road along the wheel plane), as the user
+  function of an Exudyn Cartesian spring between a road point under the wheel and the wheel centre, so
+  that Exudyn differentiates it into the Newton Jacobian. The non-uniform tyre gets its runout /
+  stiffness variation at its spin angle phi relative to the hub; the uniform ones are the same law with
+  no non-uniformity.
+* longitudinal: ``"contact_law"`` -- the thesis's transient tyre (eqs. 4.5-4.6, state u, Fx = CFx u;
+  linear, for straight running: the non-uniform tyre of chapter 5); ``"magic_formula"`` -- PAC2002 at
+  the lagged slip kappa' (state), which saturates (braking, traction).
+* lateral force and aligning moment: PAC2002
+  (:class:`~nu_exudyn.models.magic_formula.MagicFormulaTyre`) at the lagged slip angle alpha' (state)
+  and the wheel's camber, combined with kappa' (= u/sigma_kappa for the contact-law tyre). The thesis's
+  non-uniform tyre had no lateral force; ours has it, so every wheel holds the car on track.
+* moments about the wheel centre: horizontal forces act at the contact point, shifted along the heading
+  by drc/dphi, which gives the thesis's moment -Fz drc/dphi about the axle (eq. 4.11).
+
+Wheel spin is its own coordinate: the wheel body stays locked to its hub (it carries the wheel's mass
+and tilt inertia) and a ``Node1D`` with the spin inertia Iyy carries the rotation angle phi and rate
+Omega; the tyre's moment about the axle acts on it, the rest of the moment and the forces on the wheel
+body. With the spinning wheel as a rigid body instead, its joint Jacobian turns with the wheel
+(0.07 rad a step at 80 km/h) and Newton needed 8 iterations and a Jacobian every 3 steps (3.4 and none
+at standstill). The gyroscopic moment of the spinning wheel, -Iyy Omega (omega_hub x a), is applied to
+the wheel body each step.
+
+Time stepping (measured, see ``bench/bench_vehicle.py``): the slip states and the horizontal forces
+are advanced once per step, before the implicit step, from the converged state of the previous step
+(exact exponential update of the linear lag equations over the step), and held during the Newton
+iteration. Done implicitly (ODE1 nodes and user-function loads), Exudyn needs 6-8 Newton iterations
+and a Jacobian per step because loads are not in its Jacobian: 0.16 simulated s per wall s, against
+~1 staggered. The staggering is first order in the step: the order of the error is shown by a test
+that halves the step (tests/vehicle/test_rolling_car.py).
+"""
+from dataclasses import dataclass
+import math
+
+import exudyn as exu
+from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition,
+                                  Node1D, ObjectConnectorCartesianSpringDamper, ObjectRotationalMass1D,
+                                  VObjectConnectorCartesianSpringDamper as VCartesian,
+                                  VObjectRotationalMass1D as VRotor)
+
+from ..models.contact import ContactLaw
+from ..models.magic_formula import MagicFormulaTyre
+
+LONGITUDINAL_MODELS = ("contact_law", "magic_formula")
+#: spin-rate scale [rad/s] of the smooth brake (torque = -T tanh(Omega_rel/scale)): a dry-friction
+#: brake without the stick-slip switch; at 0.5 rad/s the wheel creeps at ~0.15 m/s under full torque
+BRAKE_SPIN_SCALE_RADPS = 0.5
+
+_POS, _VEL = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity
+_ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
+_COORD, _COORD_T = exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t
+
+
+def _cross(a, b):
+    """3-vector cross product on plain sequences (np.cross costs ~40 us a call in a user function)."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def contact_frame(p, R):
+    """Road-plane frame of a wheel: heading ex, lateral ey, spin axis a, downward wheel-plane direction
+    d, loaded radius r [m] (centre to road along d) and camber gamma [rad] (MF sign: about +x)."""
+    a = (R[1], R[4], R[7])                       # wheel y axis: column 1 of the row-major matrix
+    n = math.hypot(a[0], a[1])
+    ex = (a[1] / n, -a[0] / n, 0.0)              # a x ez, normalised
+    ey = (-ex[1], ex[0], 0.0)                    # ez x ex
+    d = _cross(a, ex)
+    r = p[2] / -d[2]
+    return ex, ey, a, d, r, math.asin(max(-1.0, min(1.0, a[2])))
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _lag_step(x, target_rate, decay, h):
+    """Exact step of dx/dt = target_rate - decay x over h with frozen inputs (decay >= 0)."""
+    if decay * h < 1e-9:
+        return x + target_rate * h
+    e = math.exp(-decay * h)
+    return x * e + target_rate / decay * (1.0 - e)
+
+
+class CarTyre:
+    """One tyre on one wheel of the car.
+
+    ``vertical(mbs)`` is the vertical contact law (the spring's user function); ``advance(mbs, h)``
+    steps the slip states over h and sets the horizontal force and torque loads for that step.
+    """
+
+    def __init__(self, name, law: ContactLaw, mf: MagicFormulaTyre, longitudinal, wheel_node, spin_inertia_kgm2):
+        if longitudinal not in LONGITUDINAL_MODELS:
+            raise ValueError(f"longitudinal tyre model {longitudinal!r}: expected one of {LONGITUDINAL_MODELS}")
+        self.name, self.law, self.mf, self.longitudinal = name, law, mf, longitudinal
+        self.wheel_node = wheel_node
+        self.Iyy = float(spin_inertia_kgm2)
+        self.spin_node = None
+        self.state = [0.0, 0.0]            # [u (contact law) or kappa' (MF), alpha'] at the step start
+        self.last = None                   # outputs of the last advance()
+        self._sigma = law.constants.sigma
+        n = law.nonuniformity
+        self._uniform = not (n.runout or n.cfza_N_per_m or n.re_var_m or n.unbalance_kgm)
+        self._loads = None
+        self.spring = None
+
+    def spin_angle(self, mbs) -> float:
+        """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
+        return float(mbs.GetNodeOutput(self.spin_node, _COORD))
+
+    def spin_rate(self, mbs) -> float:
+        return float(mbs.GetNodeOutput(self.spin_node, _COORD_T))
+
+    def vertical(self, mbs, height=None) -> float:
+        """Fz [N] of the contact law at the wheel's current loaded radius (``height``: wheel-centre
+        height above the road, else read from the wheel)."""
+        p = mbs.GetNodeOutput(self.wheel_node, _POS)
+        R = mbs.GetNodeOutput(self.wheel_node, _ROT)
+        r = contact_frame(p if height is None else (p[0], p[1], height), R)[4]
+        phi = 0.0 if self._uniform else self.spin_angle(mbs)
+        return self.law(phi, 0.0, 0.0, r, 0.0)[1]
+
+    def advance(self, mbs, h, spin_torque_Nm=0.0, hub_torque_Nm=0.0) -> dict:
+        """Step the slip states from the current (converged) wheel state over h; set the loads.
+        ``spin_torque_Nm``: drive + brake torque on the wheel spin about its axle; ``hub_torque_Nm``:
+        the part of its reaction that the hub takes (the brake's), about the axle."""
+        p = mbs.GetNodeOutput(self.wheel_node, _POS)
+        v = mbs.GetNodeOutput(self.wheel_node, _VEL)
+        R = mbs.GetNodeOutput(self.wheel_node, _ROT)
+        w = mbs.GetNodeOutput(self.wheel_node, _OMEGA)
+        ex, ey, a, d, r, gamma = contact_frame(p, R)
+        V = _dot(v, ex)
+        Omega = self.spin_rate(mbs)
+        phi = 0.0 if self._uniform else self.spin_angle(mbs)
+        contact_law = self.longitudinal == "contact_law"
+        q_x, alpha_lag = self.state
+        # at u = 0 the law's du/dt is -Vsx (eq. 4.5); the lag equations are linear in their states
+        _, Fz, minus_vsx, _ = self.law(phi, Omega, V, r, 0.0)
+        drc = self.law.inputs(phi)[1] if not self._uniform else 0.0
+        arm = (r * d[0], r * d[1], r * d[2])               # wheel centre -> contact point
+        wxr = _cross((w[0] + Omega * a[0], w[1] + Omega * a[1], w[2] + Omega * a[2]), arm)
+        Vsy = _dot((v[0] + wxr[0], v[1] + wxr[1], v[2] + wxr[2]), ey)
+        Fz_s = max(Fz, 1.0)
+        sk, sa = self.mf.relaxation_lengths(Fz_s, gamma)
+        if contact_law:
+            q_x = _lag_step(q_x, minus_vsx, abs(V) / self._sigma, h)
+        else:
+            q_x = _lag_step(q_x, minus_vsx / sk, abs(V) / sk, h)
+        alpha_lag = _lag_step(alpha_lag, Vsy / sa, abs(V) / sa, h)
+        self.state = [q_x, alpha_lag]
+        kappa_lag = q_x / self._sigma if contact_law else q_x
+        Fx_mf, Fy, Mz = self.mf.forces(kappa_lag, alpha_lag, gamma, Fz, V)
+        Fx = self.law.constants.CFx * q_x if contact_law else Fx_mf
+        if Fz <= 0.0:
+            Fx = 0.0
+        F = [Fx * ex[0] + Fy * ey[0], Fx * ex[1] + Fy * ey[1], 0.0]
+        # horizontal forces at the contact point; Fz (applied at the centre by the spring) with its arm
+        # shifted by drc/dphi along the heading: the moment -Fz drc/dphi of eq. 4.11
+        M = list(_cross(arm, F))
+        Mv = _cross((arm[0] + drc * ex[0], arm[1] + drc * ex[1], arm[2]), (0.0, 0.0, Fz))
+        M = [M[0] + Mv[0], M[1] + Mv[1], M[2] + Mv[2] + Mz]
+        if not self._uniform and self.law.nonuniformity.unbalance_kgm:
+            ub_x, ub_z = self.law.nonuniformity.unbalance_force(phi, Omega)
+            F = [F[i] + ub_x * ex[i] - ub_z * d[i] for i in range(3)]
+        M_axle = _dot(M, a)
+        gyro = _cross(w, a)             # -Iyy Omega (omega x a): the hub turns the spinning wheel
+        M_body = [M[i] + (hub_torque_Nm - M_axle) * a[i] - self.Iyy * Omega * gyro[i] for i in range(3)]
+        if self._loads is not None:
+            mbs.SetLoadParameter(self._loads[0], "loadVector", F)
+            mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
+            mbs.SetLoadParameter(self._loads[2], "load", M_axle + spin_torque_Nm)
+        self.last = {"force": F, "torque": M, "Fx_N": Fx, "Fy_N": Fy, "Fz_N": Fz, "Mz_Nm": Mz, "r_m": r,
+                     "V_mps": V, "Omega_radps": Omega, "phi_rad": phi, "gamma_rad": gamma,
+                     "kappa_lag": kappa_lag, "alpha_lag_rad": alpha_lag, "spin_axis": a, "M_axle_Nm": M_axle,
+                     "hub_omega_axle_radps": _dot(w, a)}
+        return self.last
+
+    def attach(self, builder, wheel_body, road_point):
+        """The spin coordinate, the vertical spring (road point below the wheel -> wheel centre) and
+        the loads: force and torque on the wheel body, torque on the spin coordinate."""
+        mbs = builder.mbs
+        node = self.wheel_node
+        self.spin_node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
+                                            initialVelocities=[0.0]))
+        mbs.AddObject(ObjectRotationalMass1D(nodeNumber=self.spin_node, inertia=self.Iyy,
+                                             visualization=VRotor(show=False)))
+        m_spin = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=self.spin_node, coordinate=0))
+        m_road = mbs.AddMarker(MarkerBodyPosition(bodyNumber=builder.ground, localPosition=list(map(float, road_point))))
+        m_wheel = mbs.AddMarker(MarkerNodePosition(nodeNumber=node))
+
+        def spring(mbs_, t, item, displacement, velocity, stiffness, damping, offset):
+            # the road point is at z = 0, so displacement[2] is the wheel-centre height; Exudyn applies -f
+            # to marker 1, so f = -Fz ez pushes the wheel up
+            return [0.0, 0.0, -self.vertical(mbs_, displacement[2])]
+
+        self.spring = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+            markerNumbers=[m_road, m_wheel], stiffness=[0.0, 0.0, self.law.constants.CFz0],
+            springForceUserFunction=spring, visualization=VCartesian(show=False)))
+        f = mbs.CreateForce(itemNumber=wheel_body, localPosition=[0.0, 0.0, 0.0], show=False)
+        m = mbs.CreateTorque(itemNumber=wheel_body, show=False)
+        spin = mbs.AddLoad(LoadCoordinate(markerNumber=m_spin, load=0.0))
+        self._loads = (f, m, spin)
+
+
+@dataclass
+class CruiseControl:
+    """PI control of the forward speed by the rear-axle drive torque [N m], limited to the first-gear
+    torque of Table A.2; integrator held while saturated (anti-windup)."""
+    target_mps: float
+    kp_Nm_per_mps: float = 1500.0
+    ki_Nm_per_m: float = 800.0
+    limit_Nm: float = 3240.0
+    integral: float = 0.0
+    torque_Nm: float = 0.0
+
+    def step(self, dt, v_mps):
+        e = self.target_mps - v_mps
+        raw = self.kp_Nm_per_mps * e + self.ki_Nm_per_m * (self.integral + e * dt)
+        if abs(raw) < self.limit_Nm:
+            self.integral += e * dt
+        self.torque_Nm = max(-self.limit_Nm, min(self.limit_Nm, raw))
+        return self.torque_Nm

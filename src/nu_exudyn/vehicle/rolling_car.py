@@ -1,0 +1,244 @@
+"""The full car on rolling tyres: straight running at a speed with cruise control, drive and brakes.
+
+:class:`RollingCar` settles the car (twin on point springs with the rolling tyre's vertical law), then
+builds the car with :class:`~.rolling.CarTyre` on every wheel, the rear-axle drive torque of a PI
+cruise control on the forward speed (reaction on the chassis: a body-mounted final drive), brake torques
+between wheels and hubs with the front/rear split of Table A.2, and integrates with generalized-alpha.
+:meth:`RollingCar.run` returns a :class:`~nu_exudyn.results.Result` of time histories in SI units:
+chassis CoG position/velocity/acceleration and attitude, the rack's lateral acceleration relative to
+the chassis at the rack centre, the front-left hub force (from the wheel's equation of motion:
+tyre force + unbalance + weight - m a), and each tyre's forces and slips.
+"""
+import math
+import time as _time
+
+import exudyn as exu
+import numpy as np
+
+from ..models.contact import ContactLaw
+from ..models.magic_formula import MagicFormulaTyre
+from ..models.nonuniformity import Nonuniformity
+from ..params.tyre import load_tyre
+from ..params.vehicle import load_vehicle
+from ..results import Result
+from .assembly import FullVehicle, CORNERS, G
+from .rolling import CarTyre, CruiseControl, BRAKE_SPIN_SCALE_RADPS
+
+_POS, _VEL, _ACC = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity, exu.OutputVariableType.Acceleration
+_ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
+_COORD = exu.OutputVariableType.Coordinates
+
+
+class RollingCar:
+    """The BMW e39 on four rolling tyres.
+
+    ``nonuniformity``: carried by ``nonuniform_corner`` (default front left), whose longitudinal force is
+    the contact law's (``nonuniform_longitudinal``); the other wheels use ``longitudinal``.
+    ``brake(t)`` -> share of the maximum brake torque [0..1]; ``drive``: a controller with
+    ``step(dt, v_mps) -> torque_Nm`` (default: :class:`~.rolling.CruiseControl` at the start speed);
+    ``drive=False``: no drive torque.
+    """
+
+    def __init__(self, vehicle=None, case="unloaded", tyre="radial_vehicle", nonuniformity=None,
+                 nonuniform_corner="fl", longitudinal="magic_formula", nonuniform_longitudinal="contact_law",
+                 mf_file=None, preload=None):
+        self.vehicle = car = vehicle if vehicle is not None else load_vehicle()
+        self.case = case
+        self.tyre = load_tyre(tyre)
+        if nonuniform_corner not in CORNERS:
+            raise ValueError(f"nonuniform_corner {nonuniform_corner!r}: expected one of {CORNERS}")
+        self.nonuniformity = nonuniformity or Nonuniformity()
+        self.nonuniform_corner = nonuniform_corner
+        standing = FullVehicle(car, case=case, tyre=tyre, preload=preload, tyre_free_radius_m=self.tyre.rf0_m)
+        self.settled = standing.static_equilibrium()
+        self._standing = standing
+        self.fv = FullVehicle(car, case=case, tyre=tyre, preload=standing.preload_N, point_tyres=False)
+        mbs, b = self.fv.mbs, self.fv.builder
+        self.mbs, self.builder = mbs, b
+        # the spin is the tyre's own coordinate (see .rolling): the wheel body stays locked to the hub and
+        # keeps only its tilt inertia about the axle
+        spin_inertia = car.wheel.rim_Iyy_kgm2
+        for c in self.fv.corners.values():
+            inertia = list(mbs.GetObjectParameter(c.wheel, "inertia"))
+            inertia[1] = inertia[0] * 1e-3
+            mbs.SetObjectParameter(c.wheel, "inertia", inertia)
+        self.tyres = {}
+        for name, c in self.fv.corners.items():
+            nonuni = self.nonuniformity if name == nonuniform_corner else None
+            law = ContactLaw(self.tyre, nonuni)
+            side = "left" if name[1] == "l" else "right"
+            mf = MagicFormulaTyre.from_file(mf_file, side=side)
+            t = CarTyre(name, law, mf, nonuniform_longitudinal if nonuni is not None else longitudinal,
+                        b.node(c.wheel), spin_inertia)
+            t.attach(b, c.wheel, (c.contact_point[0], c.contact_point[1], 0.0))
+            self.tyres[name] = t
+        self.drive = None
+        self.brake = None
+        self._add_drive_and_brakes()
+        self._wheel_mass = car.wheel.mass_kg
+
+    # ---- drive and brakes ----
+    def _add_drive_and_brakes(self):
+        self._drive_torque = 0.0
+        self._chassis_torque = self.mbs.CreateTorque(itemNumber=self.fv.chassis, show=False)
+
+    def _wheel_torques(self, t):
+        """(spin torque, hub reaction about the axle) [N m] per corner: brake against the wheel's spin
+        relative to its hub, drive shared by the rear wheels (reacted by the body-mounted final drive)."""
+        g = self.vehicle.global_
+        out = {}
+        for name, tyre in self.tyres.items():
+            Tb = 0.0
+            if self.brake is not None:
+                share = g.brake_front_share if name[0] == "f" else 1.0 - g.brake_front_share
+                level = min(max(float(self.brake(t)), 0.0), 1.0)
+                o = tyre.last
+                rel = tyre.spin_rate(self.mbs) - (o["hub_omega_axle_radps"] if o else 0.0)
+                Tb = -0.5 * share * g.max_brake_torque_Nm * level * math.tanh(rel / BRAKE_SPIN_SCALE_RADPS)
+            Td = 0.5 * self._drive_torque if name[0] == "r" else 0.0
+            out[name] = (Tb + Td, -Tb)
+        return out
+
+    # ---- initial state ----
+    def _set_initial_state(self, speed_mps):
+        """Standing car's settled coordinates; every body moving at ``speed_mps`` along x, wheels
+        rolling at V/re."""
+        src, dst = self._standing.mbs, self.mbs
+        for node in range(src.systemData.NumberOfNodes()):   # the spin nodes come after these
+            q = np.asarray(src.GetNodeOutput(node, _COORD))
+            dst.SetNodeParameter(node, "initialCoordinates", list(map(float, q)))
+            v = np.zeros(len(q))
+            v[0] = speed_mps
+            dst.SetNodeParameter(node, "initialVelocities", list(map(float, v)))
+        for name, t in self.tyres.items():
+            t.state = [0.0, 0.0]
+            c = self.fv.corners[name]
+            z = self.settled[f"{name}_wheel_centre_dz_m"] + c.wheel_centre[2]
+            dst.SetNodeParameter(t.spin_node, "initialCoordinates", [0.0])
+            dst.SetNodeParameter(t.spin_node, "initialVelocities", [speed_mps / self._effective_radius(t.law, z)])
+        dst.Assemble()
+        for t in self.tyres.values():
+            t.advance(dst, 0.0)        # loads of the initial state
+
+    @staticmethod
+    def _effective_radius(law, r):
+        """re of the law at axle height r: Vsx = V - Omega re, read from du/dt at u = 0."""
+        vsx0 = -law(0.0, 0.0, 1.0, r, 0.0)[2]
+        vsx1 = -law(0.0, 1.0, 1.0, r, 0.0)[2]
+        return vsx0 - vsx1
+
+    # ---- running ----
+    def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, record_every=1,
+            spectral_radius=0.8, progress=None, newton_tolerance=1e-8) -> Result:
+        """Straight running from ``speed_kmh`` for ``t_end_s``; steering held straight ahead."""
+        V = float(speed_kmh) / 3.6
+        if not (math.isfinite(V) and V >= 0.0):
+            raise ValueError(f"speed_kmh must be a finite number >= 0, got {speed_kmh!r}")
+        self.drive = CruiseControl(V) if drive is None else (drive or None)
+        self.brake = brake
+        self._set_initial_state(V)
+        mbs, fv = self.mbs, self.fv
+        chassis_node = self.builder.node(fv.chassis)
+        rack = fv.axles["front"].rack
+        rack_node = self.builder.node(rack.rack)
+        rack_local = self.builder.local(fv.chassis, rack.centre)
+        fl = self.tyres[self.nonuniform_corner]
+        m_w = self._wheel_mass
+        rec = {k: [] for k in ("time", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "yaw",
+                               "rack_ay_rel", "hub_Fx", "hub_Fy", "hub_Fz", "drive_torque")}
+        for name in self.tyres:
+            for q in ("Fx", "Fy", "Fz", "Omega", "kappa", "alpha", "phi"):
+                rec[f"{name}_{q}"] = []
+        h = float(step_s)
+        counter = [0]
+
+        def pre_step(mbs_, t):
+            if self.drive is not None:
+                v = float(np.asarray(mbs_.GetNodeOutput(chassis_node, _VEL))[0])
+                self._drive_torque = self.drive.step(h, v)
+            else:
+                self._drive_torque = 0.0
+            torques = self._wheel_torques(t)
+            for name, tyre in self.tyres.items():
+                tyre.advance(mbs_, h, *torques[name])
+            a = self.tyres["rl"].last["spin_axis"]
+            mbs_.SetLoadParameter(self._chassis_torque, "loadVector", [-self._drive_torque * x for x in a])
+            return True
+
+        def post_step(mbs_, t):
+            counter[0] += 1
+            if counter[0] % record_every:
+                return True
+            p = mbs_.GetNodeOutput(chassis_node, _POS)
+            v = mbs_.GetNodeOutput(chassis_node, _VEL)
+            a = mbs_.GetNodeOutput(chassis_node, _ACC)
+            R = np.asarray(mbs_.GetNodeOutput(chassis_node, _ROT)).reshape(3, 3)
+            a_rack_body = mbs_.GetObjectOutputBody(fv.chassis, _ACC, localPosition=rack_local)
+            a_rack = mbs_.GetNodeOutput(rack_node, _ACC)
+            rec["time"].append(t)
+            for i, ax in enumerate("xyz"):
+                rec[ax].append(p[i])
+                rec["v" + ax].append(v[i])
+                rec["a" + ax].append(a[i])
+            rec["roll"].append(math.atan2(R[2, 1], R[2, 2]))
+            rec["pitch"].append(-math.asin(max(-1.0, min(1.0, R[2, 0]))))
+            rec["yaw"].append(math.atan2(R[1, 0], R[0, 0]))
+            rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
+            for name, tyre in self.tyres.items():
+                o = tyre.last      # the horizontal forces of the step just taken
+                o["Fz_N"] = tyre.vertical(mbs_)
+                o["phi_rad"] = tyre.spin_angle(mbs_)
+                for q, k in (("Fx", "Fx_N"), ("Fy", "Fy_N"), ("Fz", "Fz_N"), ("Omega", "Omega_radps"),
+                             ("kappa", "kappa_lag"), ("alpha", "alpha_lag_rad"), ("phi", "phi_rad")):
+                    rec[f"{name}_{q}"].append(o[k])
+                if tyre is fl:
+                    a_w = np.asarray(mbs_.GetNodeOutput(tyre.wheel_node, _ACC))
+                    F_hub = np.array(o["force"]) + np.array([0.0, 0.0, o["Fz_N"] - m_w * G]) - m_w * a_w
+                    rec["hub_Fx"].append(F_hub[0])
+                    rec["hub_Fy"].append(F_hub[1])
+                    rec["hub_Fz"].append(F_hub[2])
+            rec["drive_torque"].append(self._drive_torque)
+            if progress is not None:
+                progress(t)
+            return True
+
+        mbs.SetPreStepUserFunction(pre_step)
+        mbs.SetPostStepUserFunction(post_step)
+        ss = exu.SimulationSettings()
+        ti = ss.timeIntegration
+        ti.endTime = float(t_end_s)
+        ti.numberOfSteps = int(round(t_end_s / h))
+        ti.verboseMode = 0
+        ti.generalizedAlpha.spectralRadius = spectral_radius
+        ti.newton.useModifiedNewton = True
+        ti.newton.relativeTolerance = newton_tolerance
+        ss.solution.file.write = False
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        wall = _time.perf_counter()
+        ok = mbs.SolveDynamic(ss)
+        wall = _time.perf_counter() - wall
+        if not ok:
+            raise RuntimeError(f"rolling car: time integration failed at {speed_kmh} km/h")
+        ch = {k: np.asarray(v, float) for k, v in rec.items() if len(v)}
+        names = {"x": "x_m", "y": "y_m", "z": "z_m", "vx": "vx_mps", "vy": "vy_mps", "vz": "vz_mps",
+                 "ax": "ax_mps2", "ay": "ay_mps2", "az": "az_mps2", "roll": "roll_rad", "pitch": "pitch_rad",
+                 "yaw": "yaw_rad", "rack_ay_rel": "rack_ay_rel_mps2", "hub_Fx": "hub_Fx_N", "hub_Fy": "hub_Fy_N",
+                 "hub_Fz": "hub_Fz_N", "drive_torque": "drive_torque_Nm"}
+        out, units = {}, {}
+        for k, v in ch.items():
+            key = names.get(k, k)
+            if k.endswith(("_Fx", "_Fy", "_Fz")):
+                key = k + "_N"
+            elif k.endswith("_Omega"):
+                key = k + "_radps"
+            elif k.endswith(("_alpha", "_phi")):
+                key = k + "_rad"
+            out[key] = v
+            units[key] = "-" if k.endswith("_kappa") else key.rsplit("_", 1)[-1]
+        out["time"] = out.pop("time")
+        units["time"] = "s"
+        return Result(channels=out, units=units,
+                      meta={"rig": "full_vehicle_rolling", "case": self.case, "speed_kmh": float(speed_kmh),
+                            "step_s": h, "wall_s": wall, "sim_per_wall": float(t_end_s) / wall,
+                            "nonuniform_corner": self.nonuniform_corner,
+                            "vehicle_hash": self.vehicle.content_hash, "exudyn": exu.__version__})
