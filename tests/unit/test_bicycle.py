@@ -1,0 +1,97 @@
+"""Linear single-track model: closed forms against its own state-space equations solved numerically."""
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize_scalar
+
+from nu_exudyn.errors import InputError
+from nu_exudyn.models.bicycle import BicycleModel, bicycle_from_vehicle
+
+UNDER = BicycleModel(1600.0, 2500.0, 1.2, 1.6, 90000.0, 110000.0, steering_ratio=18.0)
+OVER = BicycleModel(1600.0, 2500.0, 1.6, 1.2, 110000.0, 90000.0, steering_ratio=18.0)
+
+
+def _steady_numeric(model, V, delta_sw):
+    """Steady state of the state-space model for a constant steering-wheel angle: 0 = A x + B u."""
+    A, B, C, D = model.state_space(V)
+    u = np.array([delta_sw, 0.0, 0.0])
+    x = np.linalg.solve(A, -B @ u)
+    return C @ x + D @ u
+
+
+def test_steady_circle_matches_the_state_space_steady_state():
+    for V in (5.0, 15.0, 30.0):
+        R = 100.0
+        ss = UNDER.steady_circle(V, R)
+        r, ay, beta, _ = _steady_numeric(UNDER, V, ss["steering_wheel_rad"])
+        assert r == pytest.approx(V / R, rel=1e-10)
+        assert ay == pytest.approx(V * V / R, rel=1e-10)
+        assert beta == pytest.approx(ss["beta_rad"], rel=1e-9, abs=1e-12)
+
+
+def test_gains_and_characteristic_speed():
+    m = UNDER
+    # understeer gradient from the axle slip angles written out: delta - L/R = alpha1 - alpha2
+    ay = 3.0
+    fy1 = m.mass_kg * ay * m.b_m / m.wheelbase_m
+    fy2 = m.mass_kg * ay * m.a_m / m.wheelbase_m
+    eta = (fy1 / m.front_cornering_stiffness_N_per_rad - fy2 / m.rear_cornering_stiffness_N_per_rad) / ay
+    assert m.understeer_gradient_rad_per_mps2 == pytest.approx(eta, rel=1e-12)
+    V = 25.0
+    assert m.yaw_rate_gain_1_per_s(V) == pytest.approx(_steady_numeric(m, V, 1.0)[0], rel=1e-10)
+    assert abs(m.frf(V, 1e-5)["yaw_rate_per_steer"][0]) == pytest.approx(m.yaw_rate_gain_1_per_s(V), rel=1e-6)
+    best = minimize_scalar(lambda v: -m.yaw_rate_gain_1_per_s(v), bounds=(1.0, 100.0), method="bounded")
+    assert best.x == pytest.approx(m.characteristic_speed_mps(), rel=1e-4)
+    assert math.isnan(m.critical_speed_mps()) and math.isnan(OVER.characteristic_speed_mps())
+
+
+def test_oversteer_loses_stability_at_the_critical_speed():
+    vc = OVER.critical_speed_mps()
+    below = np.linalg.eigvals(OVER.state_space(0.97 * vc)[0])
+    above = np.linalg.eigvals(OVER.state_space(1.03 * vc)[0])
+    assert np.all(below.real < 0) and np.any(above.real > 0)
+    assert abs(np.linalg.det(OVER.state_space(vc)[0])) < 1e-9 * abs(np.linalg.det(OVER.state_space(0.5 * vc)[0]))
+
+
+def test_simulated_constant_steer_drives_the_steady_circle():
+    V, R = 20.0, 100.0
+    ss = UNDER.steady_circle(V, R)
+    t = np.linspace(0.0, 2 * math.pi * R / V + 5.0, 20001)
+    res = UNDER.simulate(V, t, np.full_like(t, ss["steering_wheel_rad"]))
+    late = t > 5.0
+    assert res["yaw_rate_radps"][-1] == pytest.approx(V / R, rel=1e-4)
+    assert res["beta_rad"][-1] == pytest.approx(ss["beta_rad"], rel=1e-4)
+    # the path is a circle of radius R once steady: fit its centre from three late points
+    xs, ys = res["x_m"][late], res["y_m"][late]
+    pts = [(xs[k], ys[k]) for k in (0, len(xs) // 3, 2 * len(xs) // 3)]
+    (x1, y1), (x2, y2), (x3, y3) = pts
+    a = np.array([[x2 - x1, y2 - y1], [x3 - x1, y3 - y1]])
+    c = 0.5 * np.array([x2 ** 2 - x1 ** 2 + y2 ** 2 - y1 ** 2, x3 ** 2 - x1 ** 2 + y3 ** 2 - y1 ** 2])
+    centre = np.linalg.solve(a, c)
+    assert np.hypot(xs - centre[0], ys - centre[1]) == pytest.approx(np.full(xs.shape, R), rel=1e-3)
+
+
+def test_lateral_force_input_matches_its_steady_state():
+    V = 25.0
+    t = np.linspace(0.0, 20.0, 4001)
+    res = UNDER.simulate(V, t, None, lateral_force_N=np.full_like(t, 1000.0))
+    A, B, C, D = UNDER.state_space(V)
+    x = np.linalg.solve(A, -B @ np.array([0.0, 1000.0, 0.0]))
+    assert res["yaw_rate_radps"][-1] == pytest.approx((C @ x)[0], rel=1e-4)
+
+
+def test_vehicle_reference_models():
+    un, lo = bicycle_from_vehicle("unloaded"), bicycle_from_vehicle("loaded")
+    assert un.wheelbase_m == pytest.approx(2.83) and lo.wheelbase_m == pytest.approx(2.83)
+    # Table A.4: the load goes to the rear, so the CoG moves back and the mass and yaw inertia grow
+    assert lo.a_m > un.a_m and lo.mass_kg > un.mass_kg and lo.yaw_inertia_kgm2 > un.yaw_inertia_kgm2
+    assert un.steering_ratio == 18.3
+
+
+def test_bad_parameters():
+    with pytest.raises(InputError) as err:
+        BicycleModel(1600.0, 2500.0, -1.2, 1.6, 9e4, 1.1e5)
+    assert err.value.field == "a_m"
+    with pytest.raises(InputError):
+        UNDER.state_space(0.0)
