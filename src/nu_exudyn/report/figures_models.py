@@ -50,6 +50,9 @@ def chapter5(df, study, summary):
         for tm in study.tyre_models:
             for label in ("bounce", "wheel_hop"):
                 v = summary.get(f"quarter_car_{tm}_{label}_speed_kmh")
+                if model == "full_vehicle":      # the car's own modes: body bounce, front wheel hop
+                    v = summary.get(f"full_vehicle_{'body_bounce' if label == 'bounce' else 'front_wheel_hop'}"
+                                    "_speed_kmh")
                 if v is not None and tm == study.tyre_models[0]:
                     for row in (0, 1):
                         axes[row, col].axvline(v, color="grey", lw=0.7, ls=":")
@@ -64,13 +67,51 @@ def chapter5(df, study, summary):
         _failed_note(axes[1, col], df[df["model"] == model])
     axes[0, 0].legend(fontsize=6)
     fig.suptitle(f"{study.title} (redoes thesis {study.figure}; amplitude = half peak-to-peak;\n"
-                 "solid single-point tyre, dashed rigid ring; dotted: quarter-car bounce and wheel-hop speeds)",
+                 "solid single-point tyre, dashed rigid ring; dotted: bounce and wheel-hop speeds of each model)",
                  fontsize=8)
     fig.tight_layout()
     return fig
 
 
 FIGURES["chapter5"] = chapter5
+
+_ACC_PANELS = (("ax_amp_mps2", "chassis x acceleration amplitude [m/s^2]"),
+               ("ay_amp_mps2", "chassis y acceleration amplitude [m/s^2]"),
+               ("az_amp_mps2", "chassis z acceleration amplitude [m/s^2]"),
+               ("rack_ay_rel_amp_mps2", "rack y acceleration rel. to chassis [m/s^2]"),
+               ("az_wk_rms_mps2", "Wk-weighted z acceleration, rms [m/s^2]"),
+               ("ax_wd_rms_mps2", "Wd-weighted x acceleration, rms [m/s^2]"))
+
+
+def ch5_accelerations(df, study, summary):
+    """Thesis Figs. 5.5/5.7/5.10/5.13/5.15: body and rack accelerations against speed, one line per
+    non-uniformity (and phase), with the ISO 2631-1 weighted values."""
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.5), sharex=True)
+    ok = _ok(df)
+    variants = list(dict.fromkeys(zip(ok["nonuniformity"], ok["phase_rad"].fillna(-1.0))))
+    for k, (name, phase) in enumerate(variants):
+        part = ok[(ok["nonuniformity"] == name) & (ok["phase_rad"].fillna(-1.0) == phase)]
+        label = name if phase < 0 else f"{name}, theta = {phase / 3.141592653589793:.2g} pi"
+        for ax, (col, _) in zip(axes.flat, _ACC_PANELS):
+            ax.plot(part["speed_kmh"], part[col], color=f"C{k}", marker=".", ms=3, label=label)
+    for ax, (col, ylabel) in zip(axes.flat, _ACC_PANELS):
+        ax.set_ylabel(ylabel, fontsize=8)
+        ax.set_ylim(bottom=0)
+        for name in ("body_bounce", "body_pitch", "front_wheel_hop"):
+            v = summary.get(f"full_vehicle_{name}_speed_kmh")
+            if v is not None and v <= 150:
+                ax.axvline(v, color="grey", lw=0.7, ls=":")
+    for ax in axes[1]:
+        ax.set_xlabel("forward speed V [km/h]")
+    axes[0, 0].legend(fontsize=6)
+    fig.suptitle(f"{study.title} (redoes thesis {study.figure}; amplitude = half peak-to-peak at the CoG;\n"
+                 "dotted: speeds where wheel order 1 meets the car's body bounce, pitch and front wheel hop)",
+                 fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+FIGURES["ch5_accelerations"] = ch5_accelerations
 
 
 def kc(df, study, summary):

@@ -73,3 +73,20 @@ def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unload
                 "simulated_s": float(res["time"][-1]), "steps": int(len(res["time"])),
                 "sim_per_wall": res.meta["sim_per_wall"]})
     return out
+
+
+def full_vehicle_resonances(tyre: str, case: str = "unloaded") -> dict:
+    """The rolling car's named eigenfrequencies and the speeds where wheel order 1 meets them."""
+    from ..models.contact import ContactLaw
+    from ..params.tyre import load_tyre
+    from ..vehicle.assembly import FullVehicle
+    from ..vehicle.eigen import modes
+    fv = FullVehicle(case=case, tyre=tyre, rolling=True, preload=_preload(case))
+    fv.static_equilibrium()
+    re = ContactLaw(load_tyre(tyre)).re0_m
+    out = {}
+    for name, f in modes(fv).items():
+        key = name.replace(" ", "_")
+        out[f"full_vehicle_{key}_hz"] = f
+        out[f"full_vehicle_{key}_speed_kmh"] = 2 * math.pi * f * re * 3.6
+    return out

@@ -105,7 +105,10 @@ class RollingCar:
         rolling at V/re."""
         src, dst = self._standing.mbs, self.mbs
         for node in range(src.systemData.NumberOfNodes()):   # the spin nodes come after these
-            q = np.asarray(src.GetNodeOutput(node, _COORD))
+            fields = dst.GetNode(node)
+            if not fields["nodeType"].startswith("RigidBody"):
+                continue            # data nodes (switches) start as they are; ground has no state
+            q = np.atleast_1d(np.asarray(src.GetNodeOutput(node, _COORD), float))
             dst.SetNodeParameter(node, "initialCoordinates", list(map(float, q)))
             v = np.zeros(len(q))
             v[0] = speed_mps
