@@ -34,7 +34,6 @@ and a Jacobian per step because loads are not in its Jacobian: 0.16 simulated s 
 ~1 staggered. The staggering is first order in the step: the order of the error is shown by a test
 that halves the step (tests/vehicle/test_rolling_car.py).
 """
-from dataclasses import dataclass
 import math
 
 import exudyn as exu
@@ -203,23 +202,3 @@ class CarTyre:
         m = mbs.CreateTorque(itemNumber=wheel_body, show=False)
         spin = mbs.AddLoad(LoadCoordinate(markerNumber=m_spin, load=0.0))
         self._loads = (f, m, spin)
-
-
-@dataclass
-class CruiseControl:
-    """PI control of the forward speed by the rear-axle drive torque [N m], limited to the first-gear
-    torque of Table A.2; integrator held while saturated (anti-windup)."""
-    target_mps: float
-    kp_Nm_per_mps: float = 1500.0
-    ki_Nm_per_m: float = 800.0
-    limit_Nm: float = 3240.0
-    integral: float = 0.0
-    torque_Nm: float = 0.0
-
-    def step(self, dt, v_mps):
-        e = self.target_mps - v_mps
-        raw = self.kp_Nm_per_mps * e + self.ki_Nm_per_m * (self.integral + e * dt)
-        if abs(raw) < self.limit_Nm:
-            self.integral += e * dt
-        self.torque_Nm = max(-self.limit_Nm, min(self.limit_Nm, raw))
-        return self.torque_Nm

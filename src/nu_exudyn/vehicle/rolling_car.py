@@ -22,7 +22,8 @@ from ..params.tyre import load_tyre
 from ..params.vehicle import load_vehicle
 from ..results import Result
 from .assembly import FullVehicle, CORNERS, G
-from .rolling import CarTyre, CruiseControl, BRAKE_SPIN_SCALE_RADPS
+from ..driver.controllers import CruisePID
+from .rolling import CarTyre, BRAKE_SPIN_SCALE_RADPS
 
 _POS, _VEL, _ACC = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity, exu.OutputVariableType.Acceleration
 _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
@@ -35,7 +36,7 @@ class RollingCar:
     ``nonuniformity``: carried by ``nonuniform_corner`` (default front left), whose longitudinal force is
     the contact law's (``nonuniform_longitudinal``); the other wheels use ``longitudinal``.
     ``brake(t)`` -> share of the maximum brake torque [0..1]; ``drive``: a controller with
-    ``step(dt, v_mps) -> torque_Nm`` (default: :class:`~.rolling.CruiseControl` at the start speed);
+    ``step(dt, v_mps) -> torque_Nm`` (default: :meth:`default_cruise` at the start speed);
     ``drive=False``: no drive torque.
     """
 
@@ -131,13 +132,40 @@ class RollingCar:
         return vsx0 - vsx1
 
     # ---- running ----
-    def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, record_every=1,
-            spectral_radius=0.8, progress=None, newton_tolerance=1e-8) -> Result:
-        """Straight running from ``speed_kmh`` for ``t_end_s``; steering held straight ahead."""
+    def default_cruise(self, speed_mps):
+        """PI cruise control on the forward speed, limited to the first-gear torque of Table A.2
+        (245 N m x 13.23); bandwidth ~0.3 Hz, far below the body modes it must not disturb."""
+        g = self.vehicle.global_
+        limit = g.engine_torque_Nm * g.first_gear_ratio
+        return CruisePID(kp=1500.0, ki=800.0, setpoint_mps=speed_mps, u_min_Nm=-limit, u_max_Nm=limit)
+
+    def state(self) -> dict:
+        """Chassis state for drivers: road x, y [m], yaw [rad], forward/lateral body velocity [m/s],
+        yaw rate [rad/s]."""
+        mbs, n = self.mbs, self.builder.node(self.fv.chassis)
+        p, v = mbs.GetNodeOutput(n, _POS), mbs.GetNodeOutput(n, _VEL)
+        R = mbs.GetNodeOutput(n, _ROT)
+        w = mbs.GetNodeOutput(n, _OMEGA)
+        yaw = math.atan2(R[3], R[0])
+        c, s_ = math.cos(yaw), math.sin(yaw)
+        return {"x": p[0], "y": p[1], "yaw": yaw, "v": c * v[0] + s_ * v[1], "vy": -s_ * v[0] + c * v[1],
+                "yaw_rate": w[2]}
+
+    def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, steer=None, chassis_load=None,
+            record_every=1, spectral_radius=0.8, progress=None, newton_tolerance=1e-8) -> Result:
+        """Drive from ``speed_kmh`` (straight ahead, settled) for ``t_end_s``.
+
+        ``drive``: controller with ``step(dt, v_mps) -> torque`` (None: :meth:`default_cruise` at the
+        start speed; False: no drive torque). ``brake(t)``: share of the maximum brake torque.
+        ``steer(t, state) -> delta_sw`` [rad] (state: :meth:`state`), or an open-loop signal
+        ``steer(t)`` (anything with ``sample``); None: steering wheel held straight.
+        ``chassis_load(t, state) -> (Fy_N, Mz_Nm)``: a side force and yaw moment on the chassis CoG
+        (crosswind), world y and z.
+        """
         V = float(speed_kmh) / 3.6
         if not (math.isfinite(V) and V >= 0.0):
             raise ValueError(f"speed_kmh must be a finite number >= 0, got {speed_kmh!r}")
-        self.drive = CruiseControl(V) if drive is None else (drive or None)
+        self.drive = self.default_cruise(V) if drive is None else (drive or None)
         self.brake = brake
         self._set_initial_state(V)
         mbs, fv = self.mbs, self.fv
@@ -147,8 +175,21 @@ class RollingCar:
         rack_local = self.builder.local(fv.chassis, rack.centre)
         fl = self.tyres[self.nonuniform_corner]
         m_w = self._wheel_mass
-        rec = {k: [] for k in ("time", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "yaw",
-                               "rack_ay_rel", "hub_Fx", "hub_Fy", "hub_Fz", "drive_torque")}
+        steer_fn = None
+        if steer is not None:
+            steer_fn = (lambda t, st, sig=steer: sig(t)) if hasattr(steer, "sample") else steer
+        self._steer_cmd = 0.0
+        if steer_fn is not None:
+            rack.steer(lambda t: self._steer_cmd)
+        side = self.mbs.CreateForce(itemNumber=fv.chassis, localPosition=[0.0, 0.0, 0.0], show=False) \
+            if chassis_load is not None else None
+        yaw_moment = self.mbs.CreateTorque(itemNumber=fv.chassis, show=False) if chassis_load is not None else None
+        if side is not None:
+            mbs.Assemble()
+        keys = ("time", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "yaw", "yaw_rate",
+                "v_body", "vy_body", "ay_body", "beta", "delta_sw", "fl_steer", "fr_steer",
+                "rack_ay_rel", "hub_Fx", "hub_Fy", "hub_Fz", "drive_torque")
+        rec = {k: [] for k in keys}
         for name in self.tyres:
             for q in ("Fx", "Fy", "Fz", "Omega", "kappa", "alpha", "phi"):
                 rec[f"{name}_{q}"] = []
@@ -156,11 +197,18 @@ class RollingCar:
         counter = [0]
 
         def pre_step(mbs_, t):
+            st = self.state() if (steer_fn is not None or chassis_load is not None) else None
             if self.drive is not None:
-                v = float(np.asarray(mbs_.GetNodeOutput(chassis_node, _VEL))[0])
+                v = float(np.asarray(mbs_.GetNodeOutput(chassis_node, _VEL))[0]) if st is None else st["v"]
                 self._drive_torque = self.drive.step(h, v)
             else:
                 self._drive_torque = 0.0
+            if steer_fn is not None:
+                self._steer_cmd = float(steer_fn(t + h, st))
+            if chassis_load is not None:
+                fy, mz = chassis_load(t + h, st)
+                mbs_.SetLoadParameter(side, "loadVector", [0.0, float(fy), 0.0])
+                mbs_.SetLoadParameter(yaw_moment, "loadVector", [0.0, 0.0, float(mz)])
             torques = self._wheel_torques(t)
             for name, tyre in self.tyres.items():
                 tyre.advance(mbs_, h, *torques[name])
@@ -176,6 +224,7 @@ class RollingCar:
             v = mbs_.GetNodeOutput(chassis_node, _VEL)
             a = mbs_.GetNodeOutput(chassis_node, _ACC)
             R = np.asarray(mbs_.GetNodeOutput(chassis_node, _ROT)).reshape(3, 3)
+            w = mbs_.GetNodeOutput(chassis_node, _OMEGA)
             a_rack_body = mbs_.GetObjectOutputBody(fv.chassis, _ACC, localPosition=rack_local)
             a_rack = mbs_.GetNodeOutput(rack_node, _ACC)
             rec["time"].append(t)
@@ -183,9 +232,21 @@ class RollingCar:
                 rec[ax].append(p[i])
                 rec["v" + ax].append(v[i])
                 rec["a" + ax].append(a[i])
+            yaw = math.atan2(R[1, 0], R[0, 0])
+            c, s_ = math.cos(yaw), math.sin(yaw)
+            vb, vyb = c * v[0] + s_ * v[1], -s_ * v[0] + c * v[1]
             rec["roll"].append(math.atan2(R[2, 1], R[2, 2]))
             rec["pitch"].append(-math.asin(max(-1.0, min(1.0, R[2, 0]))))
-            rec["yaw"].append(math.atan2(R[1, 0], R[0, 0]))
+            rec["yaw"].append(yaw)
+            rec["yaw_rate"].append(w[2])
+            rec["v_body"].append(vb)
+            rec["vy_body"].append(vyb)
+            rec["ay_body"].append(-s_ * a[0] + c * a[1])
+            rec["beta"].append(math.atan2(vyb, vb) if abs(vb) > 0.1 else 0.0)
+            rec["delta_sw"].append(rack.steering_wheel_angle_rad())
+            for corner in ("fl", "fr"):
+                Rw = mbs_.GetNodeOutput(self.tyres[corner].wheel_node, _ROT)
+                rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
             rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
             for name, tyre in self.tyres.items():
                 o = tyre.last      # the horizontal forces of the step just taken
@@ -222,24 +283,29 @@ class RollingCar:
         wall = _time.perf_counter() - wall
         if not ok:
             raise RuntimeError(f"rolling car: time integration failed at {speed_kmh} km/h")
-        ch = {k: np.asarray(v, float) for k, v in rec.items() if len(v)}
-        names = {"x": "x_m", "y": "y_m", "z": "z_m", "vx": "vx_mps", "vy": "vy_mps", "vz": "vz_mps",
-                 "ax": "ax_mps2", "ay": "ay_mps2", "az": "az_mps2", "roll": "roll_rad", "pitch": "pitch_rad",
-                 "yaw": "yaw_rad", "rack_ay_rel": "rack_ay_rel_mps2", "hub_Fx": "hub_Fx_N", "hub_Fy": "hub_Fy_N",
-                 "hub_Fz": "hub_Fz_N", "drive_torque": "drive_torque_Nm"}
+        return self._result(rec, wall, t_end_s, h, speed_kmh)
+
+    _NAMES = {"x": "x_m", "y": "y_m", "z": "z_m", "vx": "vx_mps", "vy": "vy_mps", "vz": "vz_mps",
+              "ax": "ax_mps2", "ay": "ay_mps2", "az": "az_mps2", "roll": "roll_rad", "pitch": "pitch_rad",
+              "yaw": "yaw_rad", "yaw_rate": "yaw_rate_radps", "v_body": "v_body_mps", "vy_body": "vy_body_mps",
+              "ay_body": "ay_body_mps2", "beta": "beta_rad", "delta_sw": "delta_sw_rad",
+              "fl_steer": "fl_steer_rad", "fr_steer": "fr_steer_rad", "rack_ay_rel": "rack_ay_rel_mps2",
+              "hub_Fx": "hub_Fx_N", "hub_Fy": "hub_Fy_N", "hub_Fz": "hub_Fz_N", "drive_torque": "drive_torque_Nm"}
+
+    def _result(self, rec, wall, t_end_s, h, speed_kmh) -> Result:
         out, units = {}, {}
-        for k, v in ch.items():
-            key = names.get(k, k)
+        for k, v in rec.items():
+            if not len(v):
+                continue
+            key = self._NAMES.get(k, k)
             if k.endswith(("_Fx", "_Fy", "_Fz")):
                 key = k + "_N"
             elif k.endswith("_Omega"):
                 key = k + "_radps"
             elif k.endswith(("_alpha", "_phi")):
                 key = k + "_rad"
-            out[key] = v
-            units[key] = "-" if k.endswith("_kappa") else key.rsplit("_", 1)[-1]
-        out["time"] = out.pop("time")
-        units["time"] = "s"
+            out[key] = np.asarray(v, float)
+            units[key] = "s" if k == "time" else "-" if k.endswith("_kappa") else key.rsplit("_", 1)[-1]
         return Result(channels=out, units=units,
                       meta={"rig": "full_vehicle_rolling", "case": self.case, "speed_kmh": float(speed_kmh),
                             "step_s": h, "wall_s": wall, "sim_per_wall": float(t_end_s) / wall,
