@@ -61,7 +61,10 @@ def caption(df, study, summary: dict, comparisons: list) -> str:
     x, groups = axes(df)
     parts = [f"{redoes(study.figure)}, with tyre set {summary.get('tyre', study.tyre)} over "
              f"{len(df)} operating points"]
-    if x is not None and len(ok):
+    from .figures_vehicle import CAPTIONS    # studies whose table is not a curve over speed say their own
+    if study.kind in CAPTIONS and len(ok):
+        parts += CAPTIONS[study.kind](ok, summary)
+    elif x is not None and len(ok):
         pairs = [p for p in linear_pairs(ok) if unit_of(p[0]) != "rad"]   # phases: no spans, no % apart
         cols = [c for c in PREFERRED if c in ok.columns] + [p[0] for p in pairs]
         cols = list(dict.fromkeys(cols))[:3] or [c for c in ok.columns if unit_of(c) and c != x and c not in groups][:1]

@@ -12,9 +12,10 @@ PARTS = [
     ("validation", "Validation manoeuvres (thesis section 3.4, App. B)",
      ("manoeuvre", "brak", "steer", "validation", "circle")),
     ("diagnose", "Diagnosis", ("diagnos", "fit")),
+    ("conclusions", "The thesis's conclusions checked (sections 5.6, 6.1)", ("conclusion",)),
 ]
 FURTHER = ("further", "Further studies", ())
-ORDER = ["phase", "validation", "kc", "diagnose", "quarter-car", "full-vehicle", "fixed-axle"]
+ORDER = ["conclusions", "phase", "validation", "kc", "diagnose", "quarter-car", "full-vehicle", "fixed-axle"]
 
 
 def part_of(study) -> tuple[str, str]:

@@ -35,6 +35,7 @@ class Study:
     nonuniformity_names: tuple = ()         # chapter 5: names from vehicle/nonuniformity/catalogue.toml
     phases_rad: tuple = (None,)             # chapter 5: stiffness-variation phases theta (None: as catalogued)
     axle: str = ""                          # kc: front | rear
+    depends_on: tuple = ()                  # studies whose tables this one reads (conclusions)
 
     def grid(self, quick: bool):
         if self.kind == "frf_axle_height":
@@ -43,6 +44,8 @@ class Study:
         speeds = list(self.quick_speeds_kmh if quick else self.speeds_kmh)
         if self.kind == "fixed_axle_tyre_models":
             return [(m, v) for m in self.tyre_models for v in speeds]
+        if self.kind in ("vehicle_campbell", "conclusions"):
+            return list(self.models or self.depends_on)
         if self.kind == "chapter5":
             return [(model, tm, name, ph, v) for model in self.models for tm in self.tyre_models
                     for name in self.nonuniformity_names for ph in self.phases_rad for v in speeds]
@@ -62,7 +65,7 @@ class Study:
             for name in {p.strip() for n in self.nonuniformity_names for p in n.split("+")}:
                 if "file" in cat.get(name, {}):
                     files.append(catalogue_dir() / cat[name]["file"])
-        if self.kind == "kc":
+        if self.kind == "kc" or "full_vehicle" in self.models:
             from ..paths import vehicle_dir
             files += [vehicle_dir() / "bmw_e39.toml", vehicle_dir() / "dampers" / "front_mcpherson.csv",
                       vehicle_dir() / "dampers" / "rear_multilink.csv"]
@@ -74,7 +77,9 @@ class Study:
             damper = tomllib.loads(qc.read_text()).get("values", {}).get("damper")
             if isinstance(damper, str):
                 files.append(vehicle_dir() / "dampers" / f"{damper}.csv")
-        return tuple(files)
+        for name in self.depends_on:
+            files += STUDIES[name].parameter_files(tyre)
+        return tuple(dict.fromkeys(files))
 
 
 _SPEEDS = _grid(1.0, 150.0, 1.0)   # V = 0 does not roll: the sweep starts at 1 km/h
@@ -134,6 +139,14 @@ STUDIES = {s.name: s for s in [
     _ch5("ch5-harmonic", "Fig. 5.12", "Measured 'harmonic' profile (stand-in) scaled to 180 N", ("harmonic",)),
     _ch5("ch5-phase", "Fig. 5.14", "Runout 0.9 mm + stiffness variation (180 N) at phase theta",
          ("runout+stiffness",), phases=(0.0, 1.5707963267948966, 3.141592653589793, 4.71238898038469)),
+    Study(name="campbell", figure="beyond the thesis: wheel orders 1-4 against quarter-car and full-car eigenfrequencies",
+          title="Wheel orders 1-4 against the quarter car's and the full car's eigenfrequencies",
+          kind="vehicle_campbell", tyre="radial_vehicle", models=("quarter_car", "full_vehicle"),
+          tyre_models=_TYRE_MODELS, speeds_kmh=(0.0, 150.0)),
+    Study(name="conclusions", figure="sections 5.6 and 6.1: the thesis's conclusions checked",
+          title="The claims of sections 5.6 and 6.1, computed from the chapter-5 studies, per model",
+          kind="conclusions", tyre="radial_vehicle",
+          depends_on=("ch5-runout", "ch5-stiffness", "ch5-peak", "ch5-harmonic", "ch5-phase", "campbell")),
 ]}
 
 

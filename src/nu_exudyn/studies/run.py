@@ -57,9 +57,47 @@ def _axle_point(law, Iw, z0, point):
     return axle_excitation(law, Iw, V, z0, f)
 
 
+# Tables simulated in this process, by study name, with the content key they were made under: a study
+# that reads others (conclusions) reuses them instead of simulating them again. The pipeline's cache
+# covers other processes; a table is only reused under an identical key (study, grid, files, code).
+_RECENT: dict = {}
+
+
+def _content_key(study: Study, quick: bool, tyre) -> str:
+    from ..pipeline.cache import cache_key
+    return cache_key(study, quick, tyre)[0]
+
+
+def dependency_tables(study: Study, quick: bool, jobs=None, tyre=None, inputs=None) -> dict:
+    """The tables of ``study.depends_on``: given in ``inputs``, else made in this process, else from the
+    pipeline's default cache (``NU_EXUDYN_CACHE`` or ./.nu_cache), else simulated now."""
+    from ..pipeline.cache import ResultCache, default_cache_dir
+    from pathlib import Path
+    from .definitions import get_study
+    cache = ResultCache(default_cache_dir(Path("reports")))
+    out = {}
+    for name in study.depends_on:
+        if inputs and name in inputs:
+            out[name] = inputs[name]
+            continue
+        dep = get_study(name)
+        key = _content_key(dep, quick, tyre)
+        recent = _RECENT.get(name)
+        hit = recent[1] if recent and recent[0] == key else (cache.get(key) or (None,))[0]
+        out[name] = hit if hit is not None else run_study(dep, quick, jobs, tyre)
+    return out
+
+
 def run_study(study: Study, quick: bool = False, jobs: int | None = None,
-              tyre: str | None = None, progress=None) -> pd.DataFrame:
-    """Simulate every point of ``study`` and return its table. ``tyre`` overrides the study's set."""
+              tyre: str | None = None, progress=None, inputs: dict | None = None) -> pd.DataFrame:
+    """Simulate every point of ``study`` and return its table. ``tyre`` overrides the study's set;
+    ``inputs`` (study name -> table) hands a study that reads others (conclusions) their tables."""
+    df = _run_study(study, quick, jobs, tyre, progress, inputs)
+    _RECENT[study.name] = (_content_key(study, quick, tyre), df.copy())
+    return df
+
+
+def _run_study(study, quick, jobs, tyre, progress, inputs):
     params = load_tyre(tyre or study.tyre)
     law = ContactLaw(params, study.nonuniformity)
     Iw = inertia_of(params, study.inertia)
@@ -96,6 +134,12 @@ def run_study(study: Study, quick: bool = False, jobs: int | None = None,
         df = run_kc(study.axle, quick)
         df.insert(0, "error", "")
         df.insert(0, "status", "ok")
+    elif study.kind == "vehicle_campbell":
+        from .campbell import run_campbell
+        df = run_campbell(study, params, tyre)
+    elif study.kind == "conclusions":
+        from .conclusions import evaluate
+        df = evaluate(dependency_tables(study, quick, jobs, tyre, inputs))
     elif study.kind == "fixed_axle_tyre_models":
         rows = map_points(partial(_tyre_model_point, law, Iw), grid, jobs, study.name, progress)
         df = pd.DataFrame(rows)
@@ -134,6 +178,12 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
                                 "neither rf0 - Fz0/CFz (%.4f m) nor Table C.3's r0 = %.4f m"
                                 % (params.rho0_m * 1e3, 180 / 10721 * 1e3, params.rf0_m - 180 / 10721,
                                    params.axle_height_m, params.r0_m))
+    if study.kind == "vehicle_campbell":
+        from .campbell import campbell_summary
+        out.update(campbell_summary(df))
+    if study.kind == "conclusions":
+        from .conclusions import conclusions_summary
+        out.update(conclusions_summary(df))
     if study.kind == "frf_axle_height":
         for v in study.speeds_mps:
             lin = linear.linearise_fixed_axle(law, v, Iw)

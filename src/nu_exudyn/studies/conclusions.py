@@ -1,0 +1,274 @@
+"""The thesis's conclusions (sections 5.6 and 6.1) computed from the chapter-5 study tables, per model.
+
+Each claim becomes a number of ours (a ratio of two of our curves, or a force amplitude), a criterion it
+must beat and a verdict: "holds", "does not hold", or "not evaluated" (the data for it is not there,
+e.g. a quick grid without a point near the resonance speed). Every (model, tyre body) present in the
+tables is evaluated, so rows of a model added later (the rolling full vehicle) are picked up as they
+come. Force amplitudes are half the peak-to-peak at the wheel-hub joint, as the thesis plots them.
+"""
+import math
+
+import numpy as np
+import pandas as pd
+
+from ..paths import vehicle_dir
+
+FIXED = "fixed_axle"
+BAND_KMH = (80.0, 120.0)        # "the speed range from which most customer feedback is received" (ch. 5)
+LOW_KMH = 50.0                  # peak against harmonic: "up to 50 km/h" (5.6, 6.1)
+LOW_SPEED_KMH = 6.0             # "the speed at which radial force variations are measured" (6.1)
+AMPLIFIED = 1.05                # an amplification must exceed 5 %: a ratio of 1.01 is not a resonance
+WINDOW = 0.15                   # a resonance speed's neighbourhood, +-15 %, on the study's speed grid
+REL_TOL = 0.10                  # the thesis's "in the order of" N read as approximately (10 %)
+# runout a sin(phi) (eq. 4.1) with stiffness CFza sin(phi + theta) (eq. 4.12): the runout's maximum
+# (phi = pi/2) meets the stiffness minimum when theta = pi, the thesis's anti-phase (section 5.5)
+ANTI_PHASE_RAD = math.pi
+# the mode driving each resonance of the non-uniform (front-left) wheel, per model's mode names
+RESONANCE_MODES = {"bounce": ("bounce", "body bounce"), "wheel hop": ("wheel hop", "front wheel hop")}
+COLUMNS = ["claim", "model", "tyre_model", "quantity", "thesis", "verdict", "status", "error",
+           "ours", "criterion", "unit", "detail", "ref_id", "source"]
+CLAIMS = {
+    "a1": ("suspension resonances amplify the radial force variation",
+           "p. 67, section 5.6 (1st point); p. 68, section 6.1"),
+    "a2": ("in 80-120 km/h the force variation is amplified relative to the fixed axle",
+           "p. 67, section 5.6 (1st point)"),
+    "b1": ("'peak' gives larger force variations than 'harmonic' up to 50 km/h",
+           "p. 67, section 5.6 (3rd point); p. 69, section 6.1"),
+    "b2": ("above 50 km/h the force variations are higher with 'harmonic'", "p. 67, section 5.6 (3rd point)"),
+    "c1": ("the anti-phase combination gives the lowest radial force variation of the four phases",
+           "p. 67, section 5.6 (4th point); p. 69, section 6.1"),
+    "d1": ("anti-phase gives lower radial force variation than runout or stiffness variation alone (80-120 km/h)",
+           "p. 69, section 6.1"),
+    "d2": ("maximal radial force variation in 80-120 km/h, anti-phase", "p. 69, section 6.1"),
+    "d3": ("maximal radial force variation in 80-120 km/h, runout only", "p. 69, section 6.1"),
+    "d4": ("maximal radial force variation in 80-120 km/h, stiffness variation only", "p. 69, section 6.1"),
+    "e1": ("stiffness variation gives larger radial force variation than runout (models with suspension)",
+           "p. 67, section 5.6 (2nd point)"),
+    "e2": ("stiffness variation gives smaller longitudinal force variation than runout",
+           "p. 67, section 5.6 (2nd point)"),
+    "f1": ("runout: longitudinal force variation in 80-120 km/h exceeds that at ~6 km/h", "p. 68, section 6.1"),
+    "g1": ("the full vehicle's wheel hop lies at a higher speed than the quarter car's", "p. 58-59, section 5.1"),
+}
+D_REFERENCE = {"d2": "ch6_fz_anti_phase", "d3": "ch6_fz_runout_only", "d4": "ch6_fz_stiffness_only"}
+
+
+def verdict(ours: float, criterion: float, rule: str) -> str:
+    """rule '>' / '<': ours above / below the criterion; '~': within REL_TOL of it."""
+    if ours is None or criterion is None or not (math.isfinite(ours) and math.isfinite(criterion)):
+        return "not evaluated"
+    ok = {">": ours > criterion, "<": ours < criterion,
+          "~": abs(ours - criterion) <= REL_TOL * abs(criterion)}[rule]
+    return "holds" if ok else "does not hold"
+
+
+def _thesis_text(criterion, rule, unit, words=""):
+    if rule == "~":
+        return f"about {criterion:g} {unit}".strip()
+    return f"{rule} {criterion:g}" + (f" ({words})" if words else "")
+
+
+def _row(cid, model, tm, quantity, ours, criterion, rule, unit="-", words="", ref_id="", detail=""):
+    text, source = CLAIMS[cid]
+    ours = float(ours) if ours is not None and np.isfinite(ours) else float("nan")
+    return {"claim": f"{cid}: {text}", "model": model, "tyre_model": tm, "quantity": quantity,
+            "thesis": _thesis_text(criterion, rule, unit, words), "verdict": verdict(ours, criterion, rule),
+            "status": "ok", "error": "", "ours": ours, "criterion": float(criterion), "unit": unit,
+            "detail": detail, "ref_id": ref_id, "source": source}
+
+
+def _ok(df):
+    if df is None or not len(df) or "status" not in df:
+        return pd.DataFrame(columns=["model", "tyre_model", "speed_kmh"])
+    return df[df["status"] == "ok"]
+
+
+def _pairs(*tables):
+    """(model, tyre_model) present in any of the tables, in order of appearance."""
+    seen = []
+    for df in tables:
+        for key in zip(df.get("model", []), df.get("tyre_model", [])):
+            if key not in seen:
+                seen.append(key)
+    return seen
+
+
+def _curve(df, model, tm, col, phase=None):
+    """Series speed_kmh -> col for one model / tyre body (and phase, for ch5-phase)."""
+    sub = df[(df["model"] == model) & (df["tyre_model"] == tm)] if len(df) else df
+    if phase is not None and len(sub):
+        sub = sub[np.isclose(np.mod(sub["phase_rad"].astype(float), 2 * math.pi), np.mod(phase, 2 * math.pi))]
+    if not len(sub) or col not in sub:
+        return pd.Series(dtype=float)
+    return sub.groupby("speed_kmh")[col].max().sort_index()
+
+
+def _band_max(curve, lo, hi):
+    sel = curve[(curve.index >= lo) & (curve.index <= hi)]
+    return float(sel.max()) if len(sel) else float("nan")
+
+
+def _baseline(df, tm):
+    """The fixed-axle curve to compare a model against: same tyre body, else the single-point one."""
+    for t in (tm, "single_point"):
+        c = _curve(df, FIXED, t, "Fz_amp_N")
+        if len(c):
+            return c
+    return pd.Series(dtype=float)
+
+
+def resonance_speeds(campbell, model, tm) -> dict:
+    """{'bounce': km/h, 'wheel hop': km/h} of order 1 for a model (its tyre body, else any)."""
+    ok = _ok(campbell)
+    ok = ok[(ok.get("order") == 1)] if len(ok) else ok
+    out = {}
+    for label, names in RESONANCE_MODES.items():
+        for pick in (lambda d: d[(d["model"] == model) & (d["tyre_model"] == tm)], lambda d: d[d["model"] == model]):
+            sub = pick(ok) if len(ok) else ok
+            sub = sub[sub["mode"].isin(names)] if len(sub) else sub
+            if len(sub):
+                out[label] = float(sub["speed_kmh"].iloc[0])
+                break
+    return out
+
+
+def _amplification(tables, nu_study, nu_label, campbell):
+    df = _ok(tables.get(nu_study))
+    rows = []
+    for model, tm in _pairs(df):
+        if model == FIXED:
+            continue
+        base, curve = _baseline(df, tm), _curve(df, model, tm, "Fz_amp_N")
+        speeds = resonance_speeds(campbell, model, tm)
+        for label in RESONANCE_MODES:
+            v = speeds.get(label)
+            ratio, where = float("nan"), "no resonance speed known"
+            if v is not None:
+                near = [s for s in curve.index if abs(s - v) <= WINDOW * v and s in base.index]
+                where = f"{v:.0f} km/h"
+                if near:
+                    s = max(near, key=lambda x: curve[x])
+                    ratio = curve[s] / base[s]
+                    where = f"{v:.0f} km/h (grid point {s:g} km/h)"
+            rows.append(_row("a1", model, tm, f"{nu_label}: Fz amplitude at the {label} speed / fixed axle",
+                             ratio, AMPLIFIED, ">", words="amplified", detail=f"{label} speed {where}"))
+        ratio = _band_max(curve, *BAND_KMH) / _band_max(base, *BAND_KMH)
+        rows.append(_row("a2", model, tm, f"{nu_label}: max Fz amplitude 80-120 km/h / fixed axle",
+                         ratio, 1.0, ">", words="amplified"))
+    return rows
+
+
+def _peak_harmonic(tables):
+    peak, harm = _ok(tables.get("ch5-peak")), _ok(tables.get("ch5-harmonic"))
+    rows = []
+    for model, tm in _pairs(peak, harm):
+        for col, name in (("Fz_amp_N", "Fz"), ("Fx_amp_N", "Fx")):
+            p, h = _curve(peak, model, tm, col), _curve(harm, model, tm, col)
+            common = p.index.intersection(h.index)
+            for cid, sel, num, den, words in (
+                    ("b1", common[common <= LOW_KMH], p, h, "peak larger"),
+                    ("b2", common[common > LOW_KMH], h, p, "harmonic larger")):
+                ratio = float(num[sel].mean() / den[sel].mean()) if len(sel) else float("nan")
+                span = "up to 50 km/h" if cid == "b1" else "above 50 km/h"
+                what = "peak / harmonic" if cid == "b1" else "harmonic / peak"
+                rows.append(_row(cid, model, tm, f"mean {name} amplitude {span}, {what}", ratio, 1.0, ">", words=words))
+    return rows
+
+
+def _phases(tables):
+    ph, runout, stiff = (_ok(tables.get(n)) for n in ("ch5-phase", "ch5-runout", "ch5-stiffness"))
+    rows = []
+    for model, tm in _pairs(ph):
+        sub = ph[(ph["model"] == model) & (ph["tyre_model"] == tm)]
+        phases = sorted({float(x) for x in sub["phase_rad"].dropna()})
+        anti = [x for x in phases if math.isclose(math.cos(x - ANTI_PHASE_RAD), 1.0, abs_tol=1e-9)]
+        others = [x for x in phases if x not in anti]
+        a = _curve(ph, model, tm, "Fz_amp_N", ANTI_PHASE_RAD) if anti else pd.Series(dtype=float)
+        peaks = [float(_curve(ph, model, tm, "Fz_amp_N", x).max()) for x in others]
+        ratio = float(a.max()) / min(peaks) if len(a) and peaks else float("nan")
+        rows.append(_row("c1", model, tm, "max Fz amplitude, anti-phase / lowest of the other phases",
+                         ratio, 1.0, "<", words="lowest"))
+        band = {"anti-phase": _band_max(a, *BAND_KMH),
+                "runout only": _band_max(_curve(runout, model, tm, "Fz_amp_N"), *BAND_KMH),
+                "stiffness only": _band_max(_curve(stiff, model, tm, "Fz_amp_N"), *BAND_KMH)}
+        singles = [v for k, v in band.items() if k != "anti-phase" and math.isfinite(v)]
+        ratio = band["anti-phase"] / min(singles) if singles else float("nan")
+        rows.append(_row("d1", model, tm, "max Fz amplitude 80-120 km/h, anti-phase / lower of the single ones",
+                         ratio, 1.0, "<", words="lower"))
+    ref = reference_values()
+    for model, tm in _pairs(ph, runout, stiff):
+        for cid, (df, phase) in {"d2": (ph, ANTI_PHASE_RAD), "d3": (runout, None), "d4": (stiff, None)}.items():
+            rid = D_REFERENCE[cid]
+            if rid not in ref:
+                continue
+            value = _band_max(_curve(df, model, tm, "Fz_amp_N", phase), *BAND_KMH) if len(df) else float("nan")
+            rows.append(_row(cid, model, tm, "max Fz amplitude 80-120 km/h [N] (thesis: full vehicle)",
+                             value, ref[rid], "~", unit="N", ref_id=rid))
+    return rows
+
+
+def _stiffness_vs_runout(tables):
+    runout, stiff = _ok(tables.get("ch5-runout")), _ok(tables.get("ch5-stiffness"))
+    rows = []
+    for model, tm in _pairs(runout, stiff):
+        for cid, col, rule, words in (("e1", "Fz_amp_N", ">", "stiffness larger"), ("e2", "Fx_amp_N", "<", "stiffness smaller")):
+            if cid == "e1" and model == FIXED:
+                continue          # both are tuned to 180 N on the fixed axle: equal by construction
+            r, s = _curve(runout, model, tm, col), _curve(stiff, model, tm, col)
+            ratio = float(s.max() / r.max()) if len(r) and len(s) and r.max() > 0 else float("nan")
+            rows.append(_row(cid, model, tm, f"max {col.split('_')[0]} amplitude, stiffness / runout", ratio, 1.0, rule,
+                             words=words))
+    return rows
+
+
+def _fx_speed(tables):
+    runout = _ok(tables.get("ch5-runout"))
+    rows = []
+    for model, tm in _pairs(runout):
+        c = _curve(runout, model, tm, "Fx_amp_N")
+        low = float(c[LOW_SPEED_KMH]) if LOW_SPEED_KMH in c.index else float("nan")
+        rows.append(_row("f1", model, tm, "runout: max Fx amplitude 80-120 km/h / Fx amplitude at 6 km/h",
+                         _band_max(c, *BAND_KMH) / low if low else float("nan"), 1.0, ">", words="larger at speed"))
+    return rows
+
+
+def _wheel_hop_speeds(campbell):
+    ok = _ok(campbell)
+    if not len(ok) or "full_vehicle" not in set(ok["model"]):
+        return []
+    full = resonance_speeds(campbell, "full_vehicle", "").get("wheel hop")
+    rows = []
+    for tm in dict.fromkeys(ok[ok["model"] == "quarter_car"]["tyre_model"]):
+        qc = resonance_speeds(campbell, "quarter_car", tm).get("wheel hop")
+        ratio = full / qc if full and qc else float("nan")
+        rows.append(_row("g1", "full_vehicle", tm, "wheel-hop speed (order 1), full car / quarter car",
+                         ratio, 1.0, ">", words="higher",
+                         detail=f"full car {full:.1f} km/h, quarter car ({tm}) {qc:.1f} km/h" if full and qc else ""))
+    return rows
+
+
+def reference_values() -> dict:
+    """The thesis's numbers of section 6.1 from vehicle/thesis_reference.csv (the one reference table)."""
+    ref = pd.read_csv(vehicle_dir() / "thesis_reference.csv")
+    return {r.id: float(r.value) for r in ref.itertuples() if r.id in D_REFERENCE.values()}
+
+
+def evaluate(tables: dict) -> pd.DataFrame:
+    """Every claim's rows from ``tables`` (study name -> table); missing tables give no rows or
+    'not evaluated' ones, never an error."""
+    campbell = tables.get("campbell")
+    rows = (_amplification(tables, "ch5-runout", "runout", campbell)
+            + _amplification(tables, "ch5-stiffness", "stiffness variation", campbell)
+            + _peak_harmonic(tables) + _phases(tables) + _stiffness_vs_runout(tables) + _fx_speed(tables)
+            + _wheel_hop_speeds(campbell))
+    return pd.DataFrame(rows, columns=COLUMNS)
+
+
+def conclusions_summary(df: pd.DataFrame) -> dict:
+    """Counts of verdicts, and the full vehicle's 80-120 km/h numbers under the thesis's reference ids
+    (the report puts them beside the thesis's with its own tolerance; the other models' are in the table)."""
+    counts = df["verdict"].value_counts() if len(df) else {}
+    out = {f"claims_{k.replace(' ', '_')}": int(counts.get(k, 0)) for k in ("holds", "does not hold", "not evaluated")}
+    for r in df[df["ref_id"].fillna("") != ""].itertuples() if len(df) else []:
+        if math.isfinite(r.ours) and r.model == "full_vehicle":     # the thesis's numbers are the full car's
+            out[f"{r.ref_id}@{r.model.replace('_', ' ')}, {r.tyre_model.replace('_', '-')} tyre"] = float(r.ours)
+    return out
