@@ -1,7 +1,10 @@
 """The full car on rolling tyres: limit cases and conservation checks (no thesis numbers here)."""
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
+from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.params.nonuniformity_data import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.rigs.full_vehicle import straight_run
@@ -31,10 +34,18 @@ def test_runout_run_is_periodic_and_holds_speed(runout_80):
     assert not runout_80["lift_off"]
 
 
+def _centred_car():
+    """The car with its body CoG moved onto the centre line: mirror-symmetric (the data's lateral
+    CoG offset, implied by the tabled corner weights, makes the real one pull)."""
+    car = load_vehicle()
+    m = car.unloaded
+    return replace(car, unloaded=replace(m, body_cog_m=(m.body_cog_m[0], 0.0, m.body_cog_m[2])))
+
+
 def test_free_rolling_car_keeps_weight_speed_and_line():
-    """No drive, no brake, no drag or rolling resistance in the model: the car rolls on at its speed
-    (momentum), the tyres carry its weight, and it stays on its line."""
-    car = RollingCar()
+    """No drive, no brake, no drag or rolling resistance in the model: the symmetric car rolls on at its
+    speed (momentum), the tyres carry its weight, and it stays on its line."""
+    car = RollingCar(vehicle=_centred_car())
     res = car.run(60.0, 1.5, drive=False)
     late = res["time"] > 0.5
     fz = sum(res[f"{c}_Fz_N"] for c in ("fl", "fr", "rl", "rr"))
