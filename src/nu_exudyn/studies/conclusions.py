@@ -18,7 +18,8 @@ BAND_KMH = (80.0, 120.0)        # "the speed range from which most customer feed
 LOW_KMH = 50.0                  # peak against harmonic: "up to 50 km/h" (5.6, 6.1)
 LOW_SPEED_KMH = 6.0             # "the speed at which radial force variations are measured" (6.1)
 AMPLIFIED = 1.05                # an amplification must exceed 5 %: a ratio of 1.01 is not a resonance
-WINDOW = 0.15                   # a resonance speed's neighbourhood, +-15 %, on the study's speed grid
+WINDOW = 0.15                   # a resonance speed's neighbourhood, +-15 %, on the study's speed grid,
+MIN_WINDOW_KMH = 5.0            # and at least one step of the full car's 5 km/h grid (bounce is at ~8 km/h)
 REL_TOL = 0.10                  # the thesis's "in the order of" N read as approximately (10 %)
 # runout a sin(phi) (eq. 4.1) with stiffness CFza sin(phi + theta) (eq. 4.12): the runout's maximum
 # (phi = pi/2) meets the stiffness minimum when theta = pi, the thesis's anti-phase (section 5.5)
@@ -143,7 +144,7 @@ def _amplification(tables, nu_study, nu_label, campbell):
             v = speeds.get(label)
             ratio, where = float("nan"), "no resonance speed known"
             if v is not None:
-                near = [s for s in curve.index if abs(s - v) <= WINDOW * v and s in base.index]
+                near = [s for s in curve.index if abs(s - v) <= max(WINDOW * v, MIN_WINDOW_KMH) and s in base.index]
                 where = f"{v:.0f} km/h"
                 if near:
                     s = max(near, key=lambda x: curve[x])
