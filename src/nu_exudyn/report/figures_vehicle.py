@@ -123,15 +123,33 @@ def campbell_caption(df, summary) -> list[str]:
     return parts
 
 
+def _who(model, tyre):
+    return f"{model.replace('_', ' ')} ({tyre.replace('_', '-')})"
+
+
 def conclusions_caption(df, summary) -> list[str]:
+    """Per claim: the models for which every evaluated number holds, and for the others which number
+    fails, with ours beside the thesis's criterion."""
     counts = df["verdict"].value_counts()
     parts = [f"{len(df)} claim rows: {counts.get('holds', 0)} hold, {counts.get('does not hold', 0)} do not hold, "
-             f"{counts.get('not evaluated', 0)} could not be evaluated from the data"]
+             f"{counts.get('not evaluated', 0)} could not be evaluated from the data (e.g. no grid point near "
+             "a resonance speed)"]
     for claim, sub in df.groupby("claim", sort=False):
-        by = {v: sorted({f"{m} ({t})" for m, t in zip(g["model"], g["tyre_model"])})
-              for v, g in sub.groupby("verdict")}
-        parts.append(f"{claim} ({sub['source'].iloc[0]}): "
-                     + "; ".join(f"{v} for {', '.join(ms)}" for v, ms in by.items()))
+        holds, fails, open_ = [], [], []
+        for (m, t), g in sub.groupby(["model", "tyre_model"], sort=False):
+            bad = g[g["verdict"] == "does not hold"]
+            if len(bad):
+                r = bad.iloc[0]
+                value = f"{r['ours']:.0f} N" if r["unit"] == "N" else f"{r['ours']:.3g}"
+                fails.append(f"{_who(m, t)}: {r['quantity']} = {value}, thesis {r['thesis']}")
+            elif (g["verdict"] == "holds").any():
+                holds.append(_who(m, t))
+            else:
+                open_.append(_who(m, t))
+        text = [f"holds for {', '.join(holds)}"] if holds else []
+        text += [f"does not hold for {'; '.join(fails)}"] if fails else []
+        text += [f"not evaluated for {', '.join(open_)}"] if open_ else []
+        parts.append(f"{claim} ({sub['source'].iloc[0]}): " + "; ".join(text))
     return parts
 
 

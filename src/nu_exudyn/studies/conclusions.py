@@ -202,8 +202,8 @@ def _phases(tables):
             if rid not in ref:
                 continue
             value = _band_max(_curve(df, model, tm, "Fz_amp_N", phase), *BAND_KMH) if len(df) else float("nan")
-            rows.append(_row(cid, model, tm, "max Fz amplitude 80-120 km/h [N] (thesis: full vehicle)",
-                             value, ref[rid], "~", unit="N", ref_id=rid))
+            rows.append(_row(cid, model, tm, "max Fz amplitude 80-120 km/h [N]", value, ref[rid], "~", unit="N",
+                             ref_id=rid, detail="the thesis's number is the full vehicle's"))
     return rows
 
 
@@ -241,7 +241,8 @@ def _wheel_hop_speeds(campbell):
     for tm in dict.fromkeys(ok[ok["model"] == "quarter_car"]["tyre_model"]):
         qc = resonance_speeds(campbell, "quarter_car", tm).get("wheel hop")
         ratio = full / qc if full and qc else float("nan")
-        rows.append(_row("g1", "full_vehicle", tm, "wheel-hop speed (order 1), full car / quarter car",
+        rows.append(_row("g1", "full_vehicle", "point_spring",
+                         f"wheel-hop speed (order 1), full car / quarter car ({tm.replace('_', '-')} tyre)",
                          ratio, 1.0, ">", words="higher",
                          detail=f"full car {full:.1f} km/h, quarter car ({tm}) {qc:.1f} km/h" if full and qc else ""))
     return rows
