@@ -129,5 +129,18 @@ def test_missing_data_is_not_evaluated_not_an_error():
 def test_verdict_rules():
     assert verdict(1.2, 1.0, ">") == "holds" and verdict(0.9, 1.0, ">") == "does not hold"
     assert verdict(0.5, 1.0, "<") == "holds"
+    assert verdict(1.005, 1.0, ">") == "does not hold" and verdict(0.995, 1.0, "<") == "does not hold"   # equal
     assert verdict(54.0, 50.0, "~") == "holds" and verdict(56.0, 50.0, "~") == "does not hold"
     assert verdict(float("nan"), 1.0, ">") == "not evaluated"
+
+
+def test_low_speed_reference_is_interpolated_on_a_5kmh_grid():
+    """The full car's grid has 5 and 10 km/h, not the thesis's 6 km/h: Fx there is read linearly."""
+    t = tables(good=True)
+    r = t["ch5-runout"]
+    t["ch5-runout"] = r[~r["speed_kmh"].isin([6.0])]
+    df = evaluate(t)
+    f1 = df[df["claim"].str.startswith("f1")].set_index("model")
+    # Fx = 20 + v: at 6 km/h (between 4 and 8) 26 N; the 80-120 km/h maximum 140 N
+    assert f1.loc["fixed_axle", "ours"] == pytest.approx(140.0 / 26.0)
+    assert set(f1["verdict"]) == {"holds"}

@@ -21,6 +21,9 @@ AMPLIFIED = 1.05                # an amplification must exceed 5 %: a ratio of 1
 WINDOW = 0.15                   # a resonance speed's neighbourhood, +-15 %, on the study's speed grid,
 MIN_WINDOW_KMH = 5.0            # and at least one step of the full car's 5 km/h grid (bounce is at ~8 km/h)
 REL_TOL = 0.10                  # the thesis's "in the order of" N read as approximately (10 %)
+# "larger" / "lower" needs more than 1 %: the fixed-axle amplitudes are tuned equal (180 N) and a periodic
+# steady state is resolved to ~0.1 %, so a ratio of 1.005 says "equal", not "larger"
+EQUAL = 0.01
 # runout a sin(phi) (eq. 4.1) with stiffness CFza sin(phi + theta) (eq. 4.12): the runout's maximum
 # (phi = pi/2) meets the stiffness minimum when theta = pi, the thesis's anti-phase (section 5.5)
 ANTI_PHASE_RAD = math.pi
@@ -54,10 +57,10 @@ D_REFERENCE = {"d2": "ch6_fz_anti_phase", "d3": "ch6_fz_runout_only", "d4": "ch6
 
 
 def verdict(ours: float, criterion: float, rule: str) -> str:
-    """rule '>' / '<': ours above / below the criterion; '~': within REL_TOL of it."""
+    """rule '>' / '<': ours above / below the criterion by more than EQUAL; '~': within REL_TOL of it."""
     if ours is None or criterion is None or not (math.isfinite(ours) and math.isfinite(criterion)):
         return "not evaluated"
-    ok = {">": ours > criterion, "<": ours < criterion,
+    ok = {">": ours > criterion * (1 + EQUAL), "<": ours < criterion * (1 - EQUAL),
           "~": abs(ours - criterion) <= REL_TOL * abs(criterion)}[rule]
     return "holds" if ok else "does not hold"
 
@@ -71,6 +74,8 @@ def _thesis_text(criterion, rule, unit, words=""):
 def _row(cid, model, tm, quantity, ours, criterion, rule, unit="-", words="", ref_id="", detail=""):
     text, source = CLAIMS[cid]
     ours = float(ours) if ours is not None and np.isfinite(ours) else float("nan")
+    if rule != "~" and abs(ours - criterion) <= EQUAL * abs(criterion):
+        detail = "; ".join(d for d in (detail, "equal within 1 %") if d)
     return {"claim": f"{cid}: {text}", "model": model, "tyre_model": tm, "quantity": quantity,
             "thesis": _thesis_text(criterion, rule, unit, words), "verdict": verdict(ours, criterion, rule),
             "status": "ok", "error": "", "ours": ours, "criterion": float(criterion), "unit": unit,
@@ -106,6 +111,16 @@ def _curve(df, model, tm, col, phase=None):
 def _band_max(curve, lo, hi):
     sel = curve[(curve.index >= lo) & (curve.index <= hi)]
     return float(sel.max()) if len(sel) else float("nan")
+
+
+def _at(curve, v):
+    """The curve at speed v: the grid value, or linear between neighbours at most one 5 km/h step apart."""
+    if v in curve.index:
+        return float(curve[v])
+    below, above = curve.index[curve.index < v], curve.index[curve.index > v]
+    if len(below) and len(above) and above.min() - below.max() <= MIN_WINDOW_KMH:
+        return float(np.interp(v, [below.max(), above.min()], [curve[below.max()], curve[above.min()]]))
+    return float("nan")
 
 
 def _baseline(df, tm):
@@ -226,7 +241,7 @@ def _fx_speed(tables):
     rows = []
     for model, tm in _pairs(runout):
         c = _curve(runout, model, tm, "Fx_amp_N")
-        low = float(c[LOW_SPEED_KMH]) if LOW_SPEED_KMH in c.index else float("nan")
+        low = _at(c, LOW_SPEED_KMH)
         rows.append(_row("f1", model, tm, "runout: max Fx amplitude 80-120 km/h / Fx amplitude at 6 km/h",
                          _band_max(c, *BAND_KMH) / low if low else float("nan"), 1.0, ">", words="larger at speed"))
     return rows
