@@ -95,3 +95,27 @@ def test_bad_parameters():
     assert err.value.field == "a_m"
     with pytest.raises(InputError):
         UNDER.state_space(0.0)
+
+
+def test_closed_loop_integrator_matches_lsim_for_an_open_loop_input():
+    from nu_exudyn.driver import Sine
+    V = 22.0
+    steer = Sine(math.radians(20.0), 0.7, t_start_s=0.5, periods=2)
+    cl = UNDER.simulate_closed_loop(V, 6.0, lambda t, pose: steer(t), dt_s=0.001,
+                                    lateral_load=lambda t, x: (300.0 if t > 4.0 else 0.0, 0.0))
+    t = cl["time_s"]
+    ol = UNDER.simulate(V, t, steer, lateral_force_N=np.where(t > 4.0, 300.0, 0.0))
+    # sample-and-hold against linear interpolation of the input: agreement to the step size
+    for k in ("yaw_rate_radps", "ay_mps2", "y_m"):
+        scale = np.max(np.abs(ol[k]))
+        assert np.max(np.abs(cl[k] - ol[k])) < 5e-3 * scale
+
+
+def test_random_steer_file_keeps_the_reference_car_below_4mps2():
+    """Thesis p. 36: the random steer stays below 4 m/s^2; checked on both load cases' references."""
+    from nu_exudyn.driver import load_manoeuvre
+    m = load_manoeuvre("iso7401-random-steer")
+    t = np.arange(0.0, m.duration_s, 0.01)
+    for case in ("unloaded", "loaded"):
+        res = bicycle_from_vehicle(case).simulate(m.speed_mps, t, m.inputs.steering_wheel_rad)
+        assert 2.0 < np.max(np.abs(res["ay_mps2"])) < m.condition("max_lateral_acceleration_mps2")

@@ -4,7 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from nu_exudyn.driver import Circle, CruisePID, PurePursuit, iso3888_1_gates, iso3888_1_path, load_manoeuvre
+from nu_exudyn.driver import (Circle, CruisePID, PathFollower, PurePursuit, iso3888_1_gates, iso3888_1_path,
+                              load_manoeuvre)
 from nu_exudyn.driver.controllers import with_setpoint
 from nu_exudyn.errors import InputError
 
@@ -141,3 +142,30 @@ def test_path_follower_drives_the_iso3888_track_through_its_gates():
         # the car body (half width 0.9 m) stays between the cones: CoG within (w - b)/2 of the lane centre
         assert np.max(np.abs(yc[inside] - yc_gate)) < 0.5 * (w - width)
     assert np.max(np.abs(run[:, 3])) < math.radians(360.0)
+
+
+def test_path_follower_puts_a_tyre_slip_car_on_the_iso4138_circle():
+    """Linear bicycle (side slip on both axles) driven by the ISO 4138 file's driver with no
+    understeer feed-forward: the integral action puts the rear axle on R = 100 m, and the understeer
+    gradient from the closed-loop steady points is the model's (m/L)(b/C1 - a/C2)."""
+    from nu_exudyn.analysis.handling import steady_state_gradients
+    from nu_exudyn.models.bicycle import BicycleModel
+    car = BicycleModel(1600.0, 2500.0, 1.2, 1.6, 90000.0, 110000.0, steering_ratio=18.0)
+    m = load_manoeuvre("iso4138-steady-circular")
+    R = m.condition("radius_m")
+    pursuit = PurePursuit(car.wheelbase_m, car.steering_ratio, rear_axle_offset_m=car.b_m,
+                          lookahead_min_m=m.condition("preview_min_m"), lookahead_time_s=m.condition("preview_time_s"),
+                          offset_integral_gain_rad_per_m_s=m.condition("path_offset_integral_gain_rad_per_m_s"))
+    pts = []
+    for V in (m.speeds_mps()[1], m.speeds_mps()[7], m.speeds_mps()[-1]):
+        follower = PathFollower(pursuit)
+        res = car.simulate_closed_loop(V, m.duration_s + 10.0, lambda t, p: follower.step(
+            0.005, m.path, p["x_m"], p["y_m"], p["yaw_rad"], V, p["vy_mps"], p["yaw_rate_radps"]), dt_s=0.005)
+        late = res["time_s"] > res["time_s"][-1] - m.condition("steady_window_s")
+        xr = res["x_m"] - car.b_m * np.cos(res["yaw_rad"])
+        yr = res["y_m"] - car.b_m * np.sin(res["yaw_rad"])
+        assert np.max(np.abs(np.hypot(xr[late], yr[late] - R) - R)) < 0.02
+        pts.append([np.mean(res[k][late]) for k in ("ay_mps2", "steering_wheel_rad")])
+    pts = np.array(pts)
+    g = steady_state_gradients(pts[:, 0], pts[:, 1], car.steering_ratio, ay_fit_range_mps2=(0.0, 8.5))
+    assert g["understeer_gradient_deg_per_mps2"] == pytest.approx(car.understeer_gradient_deg_per_mps2, rel=0.01)

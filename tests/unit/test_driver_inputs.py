@@ -126,7 +126,7 @@ def test_manoeuvre_units_are_converted():
     rnd = load_manoeuvre("iso7401-random-steer")
     assert rnd.speed_mps == pytest.approx(100.0 / 3.6)
     assert isinstance(rnd.inputs.steering_wheel_rad, BandLimitedRandom)
-    assert rnd.inputs.steering_wheel_rad.peak == pytest.approx(math.radians(15.0))
+    assert rnd.inputs.steering_wheel_rad.peak == pytest.approx(math.radians(35.0))
     bit = load_manoeuvre("iso7975-brake-in-turn")
     assert bit.speeds_mps() == pytest.approx((20.0,)) and bit.condition("event_s") == 8.0
     wind = load_manoeuvre("iso12021-crosswind")

@@ -8,15 +8,11 @@ import math
 from dataclasses import dataclass, field, replace
 
 from ..errors import InputError
+from ..params._toml import take_number
 
 
 def _finite(owner, name, value, positive=False, non_negative=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise InputError(owner, name, f"must be a finite number, got {value!r}")
-    if positive and value <= 0.0:
-        raise InputError(owner, name, f"must be > 0, got {value!r}")
-    if non_negative and value < 0.0:
-        raise InputError(owner, name, f"must be >= 0, got {value!r}")
+    take_number(owner, name, value, positive=positive, non_negative=non_negative)
 
 
 @dataclass(frozen=True)
@@ -121,6 +117,7 @@ class PurePursuit:
     lookahead_time_s: float = 0.8
     understeer_gradient_rad_per_mps2: float = 0.0
     max_steering_wheel_rad: float = 4.0 * math.pi
+    offset_integral_gain_rad_per_m_s: float = 0.0
 
     def __post_init__(self):
         own = "PurePursuit"
@@ -131,22 +128,55 @@ class PurePursuit:
         _finite(own, "lookahead_time_s", self.lookahead_time_s, non_negative=True)
         _finite(own, "understeer_gradient_rad_per_mps2", self.understeer_gradient_rad_per_mps2)
         _finite(own, "max_steering_wheel_rad", self.max_steering_wheel_rad, positive=True)
+        _finite(own, "offset_integral_gain_rad_per_m_s", self.offset_integral_gain_rad_per_m_s, non_negative=True)
 
     def lookahead_m(self, v: float) -> float:
         return max(self.lookahead_min_m, self.lookahead_time_s * abs(v))
 
-    def __call__(self, path, x: float, y: float, yaw: float, v: float, s_hint=None) -> SteerCommand:
+    def __call__(self, path, x: float, y: float, yaw: float, v: float, s_hint=None,
+                 lateral_velocity_mps=None, yaw_rate_radps=None, offset_integral_m_s=0.0) -> SteerCommand:
+        """Steering for the pose (x, y, yaw) and forward speed v of the reference point. With its lateral
+        velocity and the yaw rate (vehicle axes) the arc is laid along the rear axle's velocity instead
+        of the heading, which removes the offset the rear slip angle causes on a car with tyre slip.
+        ``offset_integral_m_s`` (the time integral of ``lateral_offset_m``, kept by the caller or by
+        :class:`PathFollower`) adds ``-offset_integral_gain_rad_per_m_s`` times it to the road-wheel angle:
+        integral action that removes what the understeer feed-forward leaves of the offset."""
         c, s = math.cos(yaw), math.sin(yaw)
         xr, yr = x - self.rear_axle_offset_m * c, y - self.rear_axle_offset_m * s
+        course = yaw
+        if lateral_velocity_mps is not None and yaw_rate_radps is not None and v > 0.0:
+            course += math.atan2(lateral_velocity_mps - self.rear_axle_offset_m * yaw_rate_radps, v)
+        c, s = math.cos(course), math.sin(course)
         s_near, offset = path.nearest(xr, yr, s_hint)
         gx, gy = path.point(s_near + self.lookahead_m(v))
         dx, dy = gx - xr, gy - yr
         y_loc = -s * dx + c * dy
         d2 = dx * dx + dy * dy
         k = 2.0 * y_loc / d2 if d2 > 0.0 else 0.0
-        delta = math.atan(self.wheelbase_m * k) + self.understeer_gradient_rad_per_mps2 * v * v * k
+        delta = (math.atan(self.wheelbase_m * k) + self.understeer_gradient_rad_per_mps2 * v * v * k
+                 - self.offset_integral_gain_rad_per_m_s * offset_integral_m_s)
         sw = min(max(self.steering_ratio * delta, -self.max_steering_wheel_rad), self.max_steering_wheel_rad)
         return SteerCommand(sw, s_near, offset, k)
+
+
+@dataclass
+class PathFollower:
+    """A :class:`PurePursuit` with its state: the arc-length hint and the offset integral.
+
+    ``step(dt, path, x, y, yaw, v, vy=None, yaw_rate=None) -> steering-wheel angle [rad]``; the
+    integral is advanced with the offset of the previous command (explicit, like a sampled driver)."""
+
+    pursuit: PurePursuit
+    s_hint: float | None = None
+    offset_integral_m_s: float = 0.0
+    last: SteerCommand | None = None
+
+    def step(self, dt, path, x, y, yaw, v, vy=None, yaw_rate=None) -> float:
+        if self.last is not None:
+            self.offset_integral_m_s += self.last.lateral_offset_m * dt
+        cmd = self.pursuit(path, x, y, yaw, v, self.s_hint, vy, yaw_rate, self.offset_integral_m_s)
+        self.s_hint, self.last = cmd.s_m, cmd
+        return cmd.steering_wheel_rad
 
 
 def with_setpoint(pid: CruisePID, setpoint_mps: float) -> CruisePID:

@@ -6,12 +6,12 @@ spread evenly along the car's length and only the part of the car inside the zon
 load builds up front to rear on entry and fades front to rear on exit; its point of action is the
 centre of the immersed part, which gives the yaw moment about the CoG.
 """
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
+from ..params._toml import take_number
 
 AIR_DENSITY_KG_PER_M3 = 1.2  # ISO 2533 standard atmosphere, 15 degC sea level (1.225; rounded)
 
@@ -30,9 +30,7 @@ class CrosswindZone:
 
     def __post_init__(self):
         for name in ("zone_start_m", "zone_length_m", "side_force_N", "car_length_m", "front_overhang_m"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise InputError("CrosswindZone", name, f"must be a finite number, got {v!r}")
+            take_number("CrosswindZone", name, getattr(self, name))
         if self.zone_length_m <= 0.0 or self.car_length_m <= 0.0:
             raise InputError("CrosswindZone", "zone_length_m", "zone and car lengths must be > 0")
 

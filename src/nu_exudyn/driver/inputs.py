@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..params._toml import take_number
 
 
 class Signal:
@@ -32,10 +33,8 @@ class Signal:
 
 def _check_finite(owner, **values):
     for name, v in values.items():
-        if v is None:
-            continue
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise InputError(owner, name, f"must be a finite number, got {v!r}")
+        if v is not None:
+            take_number(owner, name, v)
 
 
 def _check_non_negative(owner, **values):

@@ -43,7 +43,7 @@ CHANNELS = {"steering_wheel": ("steering_wheel_rad", {"deg": math.pi / 180.0, "r
 _CONVERT = {"_kmh": ("_mps", 1.0 / 3.6), "_deg_per_s": ("_rad_per_s", math.pi / 180.0),
             "_deg": ("_rad", math.pi / 180.0)}
 _SI_SUFFIXES = ("_m", "_s", "_mps", "_mps2", "_rad", "_rad_per_s", "_Nm", "_N", "_hz", "_kg", "_m2",
-                "_kg_per_m3", "_count", "_ratio")
+                "_kg_per_m3", "_count", "_ratio", "_rad_per_m_s")
 
 STEERING_MODES = ("open_loop", "path", "path_then_hold")
 _VALUE_FIELDS = {"value", "amplitude", "offset", "rate_per_s", "rms", "peak"}

@@ -17,6 +17,7 @@ import numpy as np
 from scipy import signal
 
 from ..errors import InputError
+from ..params._toml import take_number
 
 #: state [v_y, r]; inputs [delta_sw, F_ext, M_ext]; outputs below, in this order
 OUTPUTS = ("yaw_rate_radps", "ay_mps2", "beta_rad", "vy_mps")
@@ -35,9 +36,7 @@ class BicycleModel:
     def __post_init__(self):
         for name in ("mass_kg", "yaw_inertia_kgm2", "a_m", "b_m", "front_cornering_stiffness_N_per_rad",
                      "rear_cornering_stiffness_N_per_rad", "steering_ratio"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0.0:
-                raise InputError("BicycleModel", name, f"must be a finite number > 0, got {v!r}")
+            take_number("BicycleModel", name, getattr(self, name), positive=True)
 
     @property
     def wheelbase_m(self) -> float:
@@ -126,6 +125,45 @@ class BicycleModel:
         vy = speed_mps * np.sin(yaw) + res["vy_mps"] * np.cos(yaw)
         res.update(yaw_rad=yaw, x_m=_cumtrapz(vx, t), y_m=_cumtrapz(vy, t))
         return res
+
+    def simulate_closed_loop(self, speed_mps: float, t_end_s: float, steer, dt_s=0.005, lateral_load=None,
+                             x0_m=0.0, y0_m=0.0, yaw0_rad=0.0) -> dict:
+        """Fixed-step RK4 with a driver in the loop: every ``dt_s`` ``steer(t, pose)`` gives the
+        steering-wheel angle, held over the step (a discrete driver); ``pose`` = dict(x_m, y_m, yaw_rad,
+        speed_mps, vy_mps, yaw_rate_radps) of the CoG. ``lateral_load(t, x_m) -> (F_y, M_z)`` adds an
+        external load (e.g. :meth:`nu_exudyn.driver.CrosswindZone.load`). The path is integrated with
+        the full kinematics; the lateral dynamics stay linear at constant forward speed."""
+        A, B, C, D = self.state_space(speed_mps)
+        V = float(speed_mps)
+        n = int(round(t_end_s / dt_s))
+        st = np.array([0.0, 0.0, x0_m, y0_m, yaw0_rad])
+        rows = np.empty((n + 1, 9))
+
+        def rhs(t, s, u):
+            fy, mz = lateral_load(t, s[2]) if lateral_load is not None else (0.0, 0.0)
+            lat = A @ s[:2] + B @ np.array([u, fy, mz])
+            c, si = math.cos(s[4]), math.sin(s[4])
+            return np.array([lat[0], lat[1], V * c - s[0] * si, V * si + s[0] * c, s[1]])
+
+        t = 0.0
+        for k in range(n + 1):
+            pose = {"x_m": st[2], "y_m": st[3], "yaw_rad": st[4], "speed_mps": V, "vy_mps": st[0],
+                    "yaw_rate_radps": st[1]}
+            u = float(steer(t, pose))
+            fy, mz = lateral_load(t, st[2]) if lateral_load is not None else (0.0, 0.0)
+            out = C @ st[:2] + D @ np.array([u, fy, mz])
+            rows[k] = (t, u, *out[:3], st[2], st[3], st[4], st[0])
+            if k == n:
+                break
+            k1 = rhs(t, st, u)
+            k2 = rhs(t + dt_s / 2, st + dt_s / 2 * k1, u)
+            k3 = rhs(t + dt_s / 2, st + dt_s / 2 * k2, u)
+            k4 = rhs(t + dt_s, st + dt_s * k3, u)
+            st = st + dt_s / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            t = (k + 1) * dt_s
+        names = ("time_s", "steering_wheel_rad", "yaw_rate_radps", "ay_mps2", "beta_rad", "x_m", "y_m",
+                 "yaw_rad", "vy_mps")
+        return {name: rows[:, j] for j, name in enumerate(names)}
 
 
 def _on_grid(u, t):
