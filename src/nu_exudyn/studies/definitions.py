@@ -44,11 +44,15 @@ class Study:
         speeds = list(self.quick_speeds_kmh if quick else self.speeds_kmh)
         if self.kind == "fixed_axle_tyre_models":
             return [(m, v) for m in self.tyre_models for v in speeds]
-        if self.kind in ("vehicle_campbell", "conclusions"):
+        if self.kind in ("vehicle_campbell", "conclusions", "ch5_accelerations"):
             return list(self.models or self.depends_on)
         if self.kind == "chapter5":
+            # the full car: single-point tyre on the front-left wheel, its own (5 km/h) speed grid
+            fv = list(_FV_QUICK if quick else _FV_SPEEDS)
             return [(model, tm, name, ph, v) for model in self.models for tm in self.tyre_models
-                    for name in self.nonuniformity_names for ph in self.phases_rad for v in speeds]
+                    if model != "full_vehicle" or tm == "single_point"
+                    for name in self.nonuniformity_names for ph in self.phases_rad
+                    for v in (fv if model == "full_vehicle" else speeds)]
         return speeds
 
     def parameter_files(self, tyre=None) -> tuple:
@@ -88,7 +92,9 @@ _CH5_SPEEDS = _grid(1.0, 20.0, 1.0) + _grid(25.0, 150.0, 5.0)
 # the studies that compare non-uniformity types: 2 km/h steps suffice below 20 km/h
 _CH5_SPEEDS_COARSE = _grid(2.0, 20.0, 2.0) + _grid(25.0, 150.0, 5.0)
 _CH5_QUICK = (30.0, 80.0, 140.0)
-_CH5_MODELS = ("fixed_axle", "quarter_car")
+_CH5_MODELS = ("fixed_axle", "quarter_car", "full_vehicle")
+_FV_SPEEDS = _grid(5.0, 150.0, 5.0)      # issue 6: 0-150 km/h at 5 km/h (a car at 0 km/h does not roll)
+_FV_QUICK = (40.0, 80.0)
 _TYRE_MODELS = ("single_point", "rigid_ring")
 
 
@@ -139,6 +145,10 @@ STUDIES = {s.name: s for s in [
     _ch5("ch5-harmonic", "Fig. 5.12", "Measured 'harmonic' profile (stand-in) scaled to 180 N", ("harmonic",)),
     _ch5("ch5-phase", "Fig. 5.14", "Runout 0.9 mm + stiffness variation (180 N) at phase theta",
          ("runout+stiffness",), phases=(0.0, 1.5707963267948966, 3.141592653589793, 4.71238898038469)),
+    Study(name="ch5-accelerations", figure="Figs. 5.5, 5.7, 5.10, 5.13, 5.15",
+          title="Full car: chassis and steering-rack accelerations, ISO 2631-1 weighted comfort values",
+          kind="ch5_accelerations", tyre="radial_vehicle", models=("full_vehicle",),
+          depends_on=("ch5-runout", "ch5-stiffness", "ch5-peak", "ch5-harmonic", "ch5-phase")),
     Study(name="campbell", figure="beyond the thesis: wheel orders 1-4 against quarter-car and full-car eigenfrequencies",
           title="Wheel orders 1-4 against the quarter car's and the full car's eigenfrequencies",
           kind="vehicle_campbell", tyre="radial_vehicle", models=("quarter_car", "full_vehicle"),

@@ -40,9 +40,17 @@ def _chapter5_point(tyre, point):
         rig = make_rig(ContactLaw(tyre, nonuni), tyre.Iw_nonuniformity_kgm2, V, tyre_model)
     elif model == "quarter_car":
         rig = QuarterCarRig(tyre, nonuni, V, tyre_model)
+    elif model == "full_vehicle":
+        rig = None
     else:
         raise ValueError(f"unknown vehicle model {model!r}")
-    out = steady_state(rig)
+    if rig is None:
+        from ..rigs.full_vehicle import straight_run
+        if tyre_model != "single_point":
+            raise ValueError(f"the full vehicle carries the single-point tyre only, not {tyre_model!r}")
+        out = straight_run(tyre.name, nonuni, speed_kmh)
+    else:
+        out = steady_state(rig)
     out["Fx_amp_N"] = out["Fx_pp_N"] / 2
     out["Fz_amp_N"] = out["Fz_pp_N"] / 2
     if "az_body_pp_mps2" in out:
@@ -140,6 +148,9 @@ def _run_study(study, quick, jobs, tyre, progress, inputs):
     elif study.kind == "conclusions":
         from .conclusions import evaluate
         df = evaluate(dependency_tables(study, quick, jobs, tyre, inputs))
+    elif study.kind == "ch5_accelerations":
+        from .accelerations import accelerations
+        df = accelerations(dependency_tables(study, quick, jobs, tyre, inputs))
     elif study.kind == "fixed_axle_tyre_models":
         rows = map_points(partial(_tyre_model_point, law, Iw), grid, jobs, study.name, progress)
         df = pd.DataFrame(rows)
@@ -171,6 +182,9 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
         out.update(ring_resonances(params, Iw, max(study.speeds_kmh)))
     if study.kind == "chapter5":
         out.update(quarter_car_resonances(params, study.tyre_models))
+        if "full_vehicle" in study.models:
+            from ..rigs.full_vehicle import full_vehicle_resonances
+            out.update(full_vehicle_resonances(params.name))
         if any("stiffness" in n for n in study.nonuniformity_names):
             out["cfza_for_180N_N_per_m"] = 180.0 / params.rho0_m
             out["cfza_note"] = ("CFza = 180 N / rho0 with rho0 = Fz0/CFz = %.1f mm; the thesis's 10721 N/m "
@@ -184,6 +198,9 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
     if study.kind == "conclusions":
         from .conclusions import conclusions_summary
         out.update(conclusions_summary(df))
+    if study.kind == "ch5_accelerations":
+        from .accelerations import accelerations_summary
+        out.update(accelerations_summary(df))
     if study.kind == "frf_axle_height":
         for v in study.speeds_mps:
             lin = linear.linearise_fixed_axle(law, v, Iw)

@@ -243,7 +243,7 @@ class RollingCar:
             rec["vy_body"].append(vyb)
             rec["ay_body"].append(-s_ * a[0] + c * a[1])
             rec["beta"].append(math.atan2(vyb, vb) if abs(vb) > 0.1 else 0.0)
-            rec["delta_sw"].append(rack.steering_wheel_angle_rad())
+            rec["delta_sw"].append(rack.steering_wheel_angle_rad() if hasattr(rack, "steering_wheel_angle_rad") else 0.0)
             for corner in ("fl", "fr"):
                 Rw = mbs_.GetNodeOutput(self.tyres[corner].wheel_node, _ROT)
                 rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
