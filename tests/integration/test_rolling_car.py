@@ -61,3 +61,20 @@ def test_halving_the_step_changes_the_amplitudes_little(runout_80):
     fine = straight_run(TYRE, named_nonuniformity("runout", load_tyre(TYRE), None), 80.0, step_s=5e-4)
     for k in ("Fx_amp_N", "Fz_amp_N"):
         assert fine[k] == pytest.approx(runout_80[k], rel=0.02), k
+
+
+def test_car_is_stable_at_150_kmh():
+    """A production car is directionally stable at 150 km/h: after a 0.2 s side-force pulse on the body
+    the yaw-rate oscillation dies out (no weave). A failure here points at the suspension data
+    (rear compliance or roll steer from the K&C tuning), not at this test."""
+    car = RollingCar(vehicle=_centred_car())
+
+    def gust(t, state):
+        return (1500.0 if 0.3 <= t < 0.5 else 0.0), 0.0
+
+    res = car.run(150.0, 4.0, chassis_load=gust, record_every=5)
+    t, r = res["time"], res["yaw_rate_radps"]
+    early = np.ptp(r[(t > 0.5) & (t < 1.5)])
+    late = np.ptp(r[t > 3.0])
+    assert early > 1e-3
+    assert late < 0.2 * early, f"yaw-rate swing {late:.4f} rad/s 2.5 s after the pulse vs {early:.4f} just after"
