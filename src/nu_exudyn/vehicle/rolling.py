@@ -105,6 +105,7 @@ class CarTyre:
         self._uniform = not (n.runout or n.cfza_N_per_m or n.re_var_m or n.unbalance_kgm)
         self._loads = None
         self.spring = None
+        self._cos_camber = None           # of the step start: see vertical()
 
     def spin_angle(self, mbs) -> float:
         """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
@@ -115,10 +116,14 @@ class CarTyre:
 
     def vertical(self, mbs, height=None) -> float:
         """Fz [N] of the contact law at the wheel's current loaded radius (``height``: wheel-centre
-        height above the road, else read from the wheel)."""
-        p = mbs.GetNodeOutput(self.wheel_node, _POS)
-        R = mbs.GetNodeOutput(self.wheel_node, _ROT)
-        r = contact_frame(p if height is None else (p[0], p[1], height), R)[4]
+        height above the road, else read from the wheel). Within a step the camber of the step start
+        converts height to loaded radius (r = height / cos(camber): 1e-6 relative change a step)."""
+        if height is None or self._cos_camber is None:
+            p = mbs.GetNodeOutput(self.wheel_node, _POS)
+            R = mbs.GetNodeOutput(self.wheel_node, _ROT)
+            r = contact_frame(p if height is None else (p[0], p[1], height), R)[4]
+        else:
+            r = height / self._cos_camber
         phi = 0.0 if self._uniform else self.spin_angle(mbs)
         return self.law(phi, 0.0, 0.0, r, 0.0)[1]
 
@@ -131,6 +136,7 @@ class CarTyre:
         R = mbs.GetNodeOutput(self.wheel_node, _ROT)
         w = mbs.GetNodeOutput(self.wheel_node, _OMEGA)
         ex, ey, a, d, r, gamma = contact_frame(p, R)
+        self._cos_camber = -d[2]
         V = _dot(v, ex)
         Omega = self.spin_rate(mbs)
         phi = 0.0 if self._uniform else self.spin_angle(mbs)
