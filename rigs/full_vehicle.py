@@ -13,20 +13,11 @@ import math
 import sys
 
 from nu_exudyn.errors import InputError
+from nu_exudyn.scriptargs import positive_number
 from nu_exudyn.params.nonuniformity_data import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.vehicle.assembly import FullVehicle, G
-
-
-def positive(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
-    return v
 
 
 def static(car, case):
@@ -49,7 +40,7 @@ def main(argv=None):
     p.add_argument("--vehicle", default="bmw_e39", help="vehicle set name (vehicle/NAME.toml) or path")
     p.add_argument("--case", default="unloaded", choices=("unloaded", "loaded"))
     p.add_argument("--tyre", default="radial_vehicle", help="tyre set name or .toml path")
-    p.add_argument("--speed-kmh", type=positive, default=80.0)
+    p.add_argument("--speed-kmh", type=positive_number, default=80.0)
     p.add_argument("--nonuniformity", default="runout",
                    help="name(s) from vehicle/nonuniformity/catalogue.toml joined by '+', or 'none'")
     p.add_argument("--theta-deg", type=float, default=None, help="phase of a stiffness variation [deg]")

@@ -12,23 +12,14 @@ import math
 import sys
 
 import nu_exudyn as nu
-
-
-def positive(text):
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--speed-kmh: expected a number, got {text!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise argparse.ArgumentTypeError(f"--speed-kmh: must be a finite number > 0, got {text!r}")
-    return v
+from nu_exudyn.scriptargs import positive_number
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tyre", default="radial_vehicle", help="tyre set name or .toml path")
     p.add_argument("--tyre-model", default="single_point", help="single_point | rigid_ring")
-    p.add_argument("--speed-kmh", type=positive, default=80.0)
+    p.add_argument("--speed-kmh", type=positive_number, default=80.0)
     p.add_argument("--nonuniformity", default="runout",
                    help="name(s) from vehicle/nonuniformity/catalogue.toml joined by '+'")
     p.add_argument("--theta-deg", type=float, default=None, help="phase of a stiffness variation [deg]")
