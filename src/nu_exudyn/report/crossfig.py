@@ -26,18 +26,22 @@ def _usable(runs):
 
 
 def overlay(runs, title):
-    fig, axs = plt.subplots(len(Y), 1, figsize=(7, 2.6 * len(Y)), sharex=True)
-    lines = []
     curves = [c for r in runs for c in _curves(r)]
+    ncol = 1 if len(curves) <= 8 else 2
+    # one legend under the axes, the figure growing with it: 25 curves do not fit inside an axes
+    fig, axs = plt.subplots(len(Y), 1, figsize=(7.5, 2.6 * len(Y) + 0.16 * len(curves) / ncol + 0.4),
+                            sharex=True, layout="constrained")
+    lines = []
     for ax, y in zip(axs, Y):
         for i, (label, ok) in enumerate(curves):
-            ax.plot(ok[X], ok[y], marker="o", ms=2.5, lw=1, color=f"C{i % 10}", label=label)
+            ax.plot(ok[X], ok[y], marker="o", ms=2.5, lw=1, color=f"C{i % 10}",
+                    ls=("-", "--", ":")[(i // 10) % 3], label=label)
         ax.set_ylabel(label_of(y))
         ax.ticklabel_format(axis="y", useOffset=False)
-        ax.legend(fontsize=7)
     axs[-1].set_xlabel(label_of(X))
+    handles, labels = axs[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=ncol, fontsize=6)
     fig.suptitle(title, fontsize=9)
-    fig.tight_layout()
     for y in Y:
         for label, ok in curves:
             i = ok[y].idxmax()

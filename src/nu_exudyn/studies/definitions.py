@@ -94,7 +94,7 @@ _CH5_SPEEDS_COARSE = _grid(2.0, 20.0, 2.0) + _grid(25.0, 150.0, 5.0)
 _CH5_QUICK = (30.0, 80.0, 140.0)
 _CH5_MODELS = ("fixed_axle", "quarter_car", "full_vehicle")
 _FV_SPEEDS = _grid(5.0, 150.0, 5.0)      # issue 6: 0-150 km/h at 5 km/h (a car at 0 km/h does not roll)
-_FV_QUICK = (40.0, 80.0)
+_FV_QUICK = (80.0,)          # the wheel-hop speed: one full-car point per curve in quick runs
 _TYRE_MODELS = ("single_point", "rigid_ring")
 
 
