@@ -28,8 +28,10 @@ class StudyRun:
 
 
 def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | None = None,
-               refresh: bool = False, progress=None) -> StudyRun:
+               refresh: bool = False, progress=None, inputs: dict | None = None) -> StudyRun:
     """One study: from ``cache`` when its key is there (unless ``refresh``), else simulated and stored.
+    ``inputs`` (study name -> table): finished tables that a study reading others (``depends_on``) uses
+    instead of looking them up or simulating them again.
 
     Raises InputError on bad input before anything is simulated or written. A table with failed points
     is not stored, so the next run retries them.
@@ -43,7 +45,7 @@ def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | No
     else:
         t0 = time.time()
         df = run_study(study, quick=quick, jobs=jobs, tyre=tyre,
-                       progress=progress.points(study.name) if progress else None)
+                       progress=progress.points(study.name) if progress else None, inputs=inputs)
         wall = round(time.time() - t0, 2)
         if cache is not None and (df["status"] == "ok").all():
             cache.put(key, df, {"study": study.name, "quick": quick, "wall_s": wall, "parts": parts})
@@ -87,7 +89,7 @@ def run_studies(names, out: Path, quick: bool, jobs=None, cache: ResultCache | N
         load_tyre(tyre or s.tyre)                 # and so do bad parameter files
     runs = []
     for s in studies:
-        run = run_cached(s, quick, jobs, tyre, cache, refresh, progress)
+        run = run_cached(s, quick, jobs, tyre, cache, refresh, progress, inputs={r.study.name: r.df for r in runs})
         where = write_study(out, run)
         if progress:
             progress.done(s.name, run.summary["points"], run.summary["failed_points"],
