@@ -84,7 +84,8 @@ FIGURES = {"fixed_axle_sweep": fixed_axle_sweep, "frf_axle_height": frf_axle_hei
 def study_figure(df, study, summary):
     from .figures_models import FIGURES as MODEL_FIGURES   # lazy: those modules build on this one
     from .figures_vehicle import FIGURES as VEHICLE_FIGURES
-    return {**FIGURES, **MODEL_FIGURES, **VEHICLE_FIGURES}[study.kind](df, study, summary)
+    from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
+    return {**FIGURES, **MODEL_FIGURES, **VEHICLE_FIGURES, **MANOEUVRE_FIGURES}[study.kind](df, study, summary)
 
 
 def save(fig, path):

@@ -154,3 +154,5 @@ def conclusions_caption(df, summary) -> list[str]:
 
 
 CAPTIONS = {"vehicle_campbell": campbell_caption, "conclusions": conclusions_caption}
+from .figures_manoeuvres import manoeuvre_caption  # noqa: E402 - issue 7; that module builds on figures.py only
+CAPTIONS["manoeuvre"] = manoeuvre_caption

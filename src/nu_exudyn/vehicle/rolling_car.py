@@ -187,7 +187,7 @@ class RollingCar:
         if side is not None:
             mbs.Assemble()
         keys = ("time", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "yaw", "yaw_rate",
-                "v_body", "vy_body", "ay_body", "beta", "delta_sw", "fl_steer", "fr_steer",
+                "v_body", "vy_body", "ay_body", "beta", "delta_sw", "fl_steer", "fr_steer", "rl_steer", "rr_steer",
                 "rack_ay_rel", "hub_Fx", "hub_Fy", "hub_Fz", "drive_torque")
         rec = {k: [] for k in keys}
         for name in self.tyres:
@@ -244,7 +244,7 @@ class RollingCar:
             rec["ay_body"].append(-s_ * a[0] + c * a[1])
             rec["beta"].append(math.atan2(vyb, vb) if abs(vb) > 0.1 else 0.0)
             rec["delta_sw"].append(rack.steering_wheel_angle_rad() if hasattr(rack, "steering_wheel_angle_rad") else 0.0)
-            for corner in ("fl", "fr"):
+            for corner in ("fl", "fr", "rl", "rr"):
                 Rw = mbs_.GetNodeOutput(self.tyres[corner].wheel_node, _ROT)
                 rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
             rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
@@ -289,7 +289,8 @@ class RollingCar:
               "ax": "ax_mps2", "ay": "ay_mps2", "az": "az_mps2", "roll": "roll_rad", "pitch": "pitch_rad",
               "yaw": "yaw_rad", "yaw_rate": "yaw_rate_radps", "v_body": "v_body_mps", "vy_body": "vy_body_mps",
               "ay_body": "ay_body_mps2", "beta": "beta_rad", "delta_sw": "delta_sw_rad",
-              "fl_steer": "fl_steer_rad", "fr_steer": "fr_steer_rad", "rack_ay_rel": "rack_ay_rel_mps2",
+              "fl_steer": "fl_steer_rad", "fr_steer": "fr_steer_rad",
+              "rl_steer": "rl_steer_rad", "rr_steer": "rr_steer_rad", "rack_ay_rel": "rack_ay_rel_mps2",
               "hub_Fx": "hub_Fx_N", "hub_Fy": "hub_Fy_N", "hub_Fz": "hub_Fz_N", "drive_torque": "drive_torque_Nm"}
 
     def _result(self, rec, wall, t_end_s, h, speed_kmh) -> Result:

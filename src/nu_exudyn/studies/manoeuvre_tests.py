@@ -1,0 +1,364 @@
+"""One operating point of each validation manoeuvre (thesis section 3.4, Appendix B) on the rolling car.
+
+Every ``point_*`` function builds a :class:`~nu_exudyn.vehicle.rolling_car.RollingCar` for the point's
+load state, drives the manoeuvre (:func:`nu_exudyn.vehicle.manoeuvre.drive`) and returns
+``{"rows": [(quantity, x, y, unit, x_name, x_unit), ...], "metrics": [(name, value, unit), ...]}``:
+curves for data.csv and the scalar values the standard defines (nu_exudyn.analysis.handling).
+Angles are reported in degrees, as the standards and the thesis's figures give them.
+
+Choices the thesis does not fix are named ASSUMED here or in the manoeuvre files (vehicle/manoeuvres).
+"""
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..analysis import handling
+from ..driver.crosswind import CrosswindZone, side_force_N
+from ..driver.inputs import BandLimitedRandom, Step
+from ..driver.manoeuvres import load_manoeuvre
+from ..driver.paths import iso3888_1_gates
+
+DEG = 180.0 / math.pi
+STEP_S = 2e-3              # measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report)
+RECORD_S = 0.01            # histories at 100 Hz: 25 samples per period of 4 Hz
+#: ASSUMED driver's feed-forward understeer [rad/(m/s^2)] (road wheel, all path-following tests): about
+#: what the car needs (measured at 4 m/s^2 on the circle), so that the path follower's integral has
+#: little left to do and the car settles in a few seconds; a steady state on the circle does not depend
+#: on it, the lane change's path error does (a driver who knows the car)
+DRIVER_UNDERSTEER_RAD_PER_MPS2 = 0.009
+#: ASSUMED driver on the closed-loop tests, replacing the manoeuvre files' preview (0.8 / 0.5 s) and
+#: integral gain (0.004): with those the driver and the car's lightly damped 1.2-1.7 Hz roll/yaw mode
+#: oscillate (steering-wheel spread up to 90 deg in the ISO 4138 window at 2 m/s^2); a longer preview,
+#: half the integral gain and a 0.2 s lag on the command (a driver's neuromuscular lag) hold the
+#: unloaded car steady to 0.5 deg (measured at 2 m/s^2)
+DRIVER_PREVIEW_S = 1.2
+DRIVER_OFFSET_INTEGRAL_GAIN = 0.002
+DRIVER_LAG_S = 0.2
+#: ASSUMED total brake torque of the straight stop [N m]: the model has no ABS and with the 0.75 front
+#: share of Table A.2 the front wheels lock above ~8.5 m/s^2; the thesis tuned its brake input to the
+#: measurement without giving it (p. 80)
+STRAIGHT_BRAKE_TORQUE_NM = 4000.0
+#: ASSUMED J-turn steering-wheel step [deg]: ISO 7401 asks for a steady a_y of 4 m/s^2 at 100 km/h; the
+#: manoeuvre file's 15 deg was sized on the bicycle reference, the car (steering compliance, rear roll
+#: steer) gives ~0.068 (m/s^2)/deg there, so ~60 deg (the study reports the a_y reached)
+J_TURN_STEER_DEG = 60.0
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Simulated durations of one point [s]: full, or quick (a smoke test of the pipeline)."""
+    settle_s: float
+    duration_s: float
+
+
+def _car(load_state, **kw):
+    from ..vehicle.rolling_car import RollingCar
+    return RollingCar(case=load_state, **kw)
+
+
+def _drive(car, man, **kw):
+    from ..vehicle.manoeuvre import drive
+    if "follower" in kw:
+        kw.setdefault("steer_lag_s", DRIVER_LAG_S)
+    return drive(car, man, step_s=STEP_S, record_every=int(round(RECORD_S / STEP_S)), **kw)
+
+
+def _series(rows, quantity, x, y, unit, x_name, x_unit, every=1):
+    for xi, yi in zip(np.asarray(x)[::every], np.asarray(y)[::every]):
+        rows.append((quantity, float(xi), float(yi), unit, x_name, x_unit))
+
+
+def _histories(rows, res, t0=0.0, every=5, channels=None):
+    """Time histories from ``t0`` (angles in deg), every ``every``-th recorded sample."""
+    t = res["time"]
+    keep = t >= t0
+    for ch, q, unit, scale in channels or (
+            ("delta_sw_rad", "steering_wheel_angle", "deg", DEG), ("yaw_rate_radps", "yaw_rate", "deg/s", DEG),
+            ("ay_body_mps2", "lateral_acceleration", "m/s^2", 1.0), ("beta_rad", "sideslip_angle", "deg", DEG),
+            ("roll_rad", "roll_angle", "deg", DEG), ("v_body_mps", "speed", "m/s", 1.0)):
+        _series(rows, q, t[keep] - t0, res[ch][keep] * scale, unit, "time", "s", every)
+
+
+def _window_mean(res, key, t_from):
+    t = res["time"]
+    return float(np.mean(res[key][t >= t_from]))
+
+
+# --- ISO 4138 --------------------------------------------------------------------------------------
+
+def point_steady_circular(load_state, ay_mps2, timing: Timing):
+    """One lateral-acceleration step on R = 100 m: the last ``steady_window_s`` averaged."""
+    man = load_manoeuvre("iso4138-steady-circular")
+    R = man.condition("radius_m")
+    V = math.sqrt(ay_mps2 * R)
+    car = _car(load_state)
+    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, follower=_driver(car, man))
+    t_from = timing.duration_s - min(man.condition("steady_window_s"), timing.duration_s - timing.settle_s)
+    m = {k: _window_mean(res, k, t_from) for k in ("ay_body_mps2", "delta_sw_rad", "beta_rad", "roll_rad",
+                                                     "yaw_rate_radps", "v_body_mps")}
+    radius = m["v_body_mps"] / m["yaw_rate_radps"] if m["yaw_rate_radps"] > 1e-6 else math.inf
+    t = res["time"]
+    late = t >= t_from
+    sw_spread = float(np.ptp(res["delta_sw_rad"][late])) * DEG
+    ay = m["ay_body_mps2"]
+    rows = [(q, ay, y, u, "lateral_acceleration", "m/s^2") for q, y, u in (
+        ("steering_wheel_angle", m["delta_sw_rad"] * DEG, "deg"), ("sideslip_angle", m["beta_rad"] * DEG, "deg"),
+        ("roll_angle", m["roll_rad"] * DEG, "deg"), ("path_radius", radius, "m"),
+        ("steering_wheel_spread_in_window", sw_spread, "deg"), ("speed", m["v_body_mps"], "m/s"))]
+    # the car holds the circle when its path radius is within 5 % of R (ISO 4138 asks for a steady
+    # condition on the circle; beyond that the steering limit or the tyres have been reached)
+    holds = abs(radius - R) <= 0.05 * R
+    rows.append(("holds_circle", ay, float(holds), "-", "lateral_acceleration", "m/s^2"))
+    return {"rows": rows, "metrics": [("target_ay", ay_mps2, "m/s^2")]}
+
+
+def _driver(car, man, preview_s=DRIVER_PREVIEW_S):
+    from ..vehicle.manoeuvre import path_follower
+    f = path_follower(car, man)
+    return replace(f, pursuit=replace(f.pursuit, understeer_gradient_rad_per_mps2=DRIVER_UNDERSTEER_RAD_PER_MPS2,
+                                      lookahead_time_s=preview_s,
+                                      offset_integral_gain_rad_per_m_s=DRIVER_OFFSET_INTEGRAL_GAIN))
+
+
+# --- ISO 7401 random steer -------------------------------------------------------------------------
+
+def point_random_steer(load_state, timing: Timing, segment_s=20.0):
+    """H1 over Welch segments of ``segment_s`` (20 s: 0.05 Hz resolution, ample below 4 Hz)."""
+    man = load_manoeuvre("iso7401-random-steer")
+    sig = man.inputs.steering_wheel_rad
+    duration = timing.duration_s - timing.settle_s
+    seg = min(segment_s, duration / 2.0)
+    if duration < sig.duration_s:
+        # quick runs: a shorter multisine of the same band and peak, its period one Welch segment
+        sig = BandLimitedRandom(max(sig.f_low_hz, 1.0 / seg), sig.f_high_hz, duration, sig.seed, peak=sig.peak,
+                                t_start_s=timing.settle_s)
+    man = man.with_inputs(steering_wheel_rad=sig)
+    car = _car(load_state)
+    res = _drive(car, man, t_end_s=timing.duration_s)
+    t = res["time"]
+    keep = (t >= sig.t_start_s) & (t <= sig.t_start_s + sig.duration_s)
+    ts = t[keep]
+    ts = ts[0] + RECORD_S * np.arange(ts.size)     # the recorded times, rounded onto their grid
+    f_max = man.condition("frequency_max_hz")
+    fr = handling.random_steer_frfs(ts, res["delta_sw_rad"][keep], res["yaw_rate_radps"][keep],
+                                    res["ay_body_mps2"][keep], res["roll_rad"][keep], f_max_hz=f_max,
+                                    nperseg=int(round(seg / RECORD_S)))
+    f = fr["frequency_hz"]
+    rows = []
+    for q, unit in (("yaw_rate_per_steer_gain_1_per_s", "1/s"), ("yaw_rate_per_steer_phase_deg", "deg"),
+                    ("yaw_rate_per_steer_coherence", "-"), ("ay_per_steer_gain_mps2_per_deg", "(m/s^2)/deg"),
+                    ("ay_per_steer_phase_deg", "deg"), ("ay_per_steer_coherence", "-"),
+                    ("roll_per_ay_gain_deg_per_mps2", "deg/(m/s^2)"), ("roll_per_ay_phase_deg", "deg"),
+                    ("roll_per_ay_coherence", "-")):
+        _series(rows, q.rsplit("_", 1)[0] if q.endswith("_deg") and "phase" in q else q, f, fr[q], unit,
+                "frequency", "Hz")
+    lo, hi = man.condition("coherence_band_low_hz"), man.condition("coherence_band_high_hz")
+    band = (f >= lo) & (f <= hi)
+    metrics = [("max_abs_ay", float(np.max(np.abs(res["ay_body_mps2"][keep]))), "m/s^2"),
+               ("speed_mean", float(np.mean(res["v_body_mps"][keep])) * 3.6, "km/h")]
+    for name in ("yaw_rate_per_steer", "ay_per_steer", "roll_per_ay"):
+        metrics.append((f"{name}_min_coherence_{lo:g}_{hi:g}hz", float(np.min(fr[f"{name}_coherence"][band]))
+                        if band.any() else math.nan, "-"))
+    ch = handling.frf_characteristics(f, fr["yaw_rate_per_steer_gain_1_per_s"], fr["yaw_rate_per_steer_phase_deg"])
+    metrics += [("yaw_rate_gain_low_frequency", ch["low_frequency_gain"], "1/s"),
+                ("yaw_rate_resonance_frequency", ch["resonance_frequency_hz"], "Hz"),
+                ("yaw_rate_peak_gain_ratio", ch["peak_gain_ratio"], "-"),
+                ("yaw_rate_phase_at_1hz", ch["phase_at_1hz_deg"], "deg")]
+    return {"rows": rows, "metrics": metrics}
+
+
+# --- ISO 3888 lane change --------------------------------------------------------------------------
+
+def point_lane_change(load_state, timing: Timing):
+    from ..vehicle.manoeuvre import path_through_start
+    man = load_manoeuvre("iso3888-lane-change")
+    car = _car(load_state)
+    run_in = timing.settle_s * man.speed_mps        # the straight before the entry gate
+    placed = path_through_start(man.path, car, run_in_m=run_in)
+    res = _drive(car, man, t_end_s=timing.duration_s, path=placed, follower=_driver(car, man))
+    x0 = placed.x_m[0] + (-man.path.x_m[0])          # the entry gate (x = 0 of the track)
+    x = res["x_m"] - x0
+    rows = []
+    every = 5
+    for ch, q, unit, scale in (("y_m", "lateral_position", "m", 1.0), ("delta_sw_rad", "steering_wheel_angle", "deg", DEG),
+                               ("yaw_rate_radps", "yaw_rate", "deg/s", DEG), ("ay_body_mps2", "lateral_acceleration", "m/s^2", 1.0),
+                               ("beta_rad", "sideslip_angle", "deg", DEG), ("roll_rad", "roll_angle", "deg", DEG)):
+        _series(rows, q, x, res[ch] * scale, unit, "distance_from_entry_gate", "m", every)
+    path_y = np.interp(x, np.asarray(placed.x_m) - x0, placed.y_m)
+    _series(rows, "path_lateral_position", x, path_y, "m", "distance_from_entry_gate", "m", every)
+    width = car.vehicle.global_.width_m
+    hits = 0
+    for xs, xe, yc, w in iso3888_1_gates(width):
+        sel = (x >= xs) & (x <= xe)
+        if sel.any() and np.max(np.abs(res["y_m"][sel] - placed.y_m[0] - yc)) + 0.5 * width > 0.5 * w:
+            hits += 1
+    on_track = (x >= 0.0) & (x <= 125.0)
+    metrics = [("max_abs_steering_wheel_angle", float(np.max(np.abs(res["delta_sw_rad"][on_track]))) * DEG, "deg"),
+               ("max_abs_yaw_rate", float(np.max(np.abs(res["yaw_rate_radps"][on_track]))) * DEG, "deg/s"),
+               ("max_abs_ay", float(np.max(np.abs(res["ay_body_mps2"][on_track]))), "m/s^2"),
+               ("max_abs_path_deviation", float(np.max(np.abs(res["y_m"][on_track] - path_y[on_track]))), "m"),
+               ("lanes_left_by_cog_line", float(hits), "-"),
+               ("track_end_reached", float(x[-1] >= 125.0), "-")]
+    return {"rows": rows, "metrics": metrics}
+
+
+# --- ISO 7401 step steer (J-turn) and the steering step of Fig. 3.5 ---------------------------------
+
+def _step_point(man, load_state, timing, stiff=False):
+    from ..vehicle.manoeuvre import stiff_steering
+    sig = man.inputs.steering_wheel_rad
+    sig = replace(sig, t_start_s=timing.settle_s)
+    man = man.with_inputs(steering_wheel_rad=sig)
+    car = _car(load_state)
+    if stiff:
+        stiff_steering(car)
+    res = _drive(car, man, t_end_s=timing.duration_s)
+    rows = []
+    _histories(rows, res, every=2, channels=(
+        ("delta_sw_rad", "steering_wheel_angle", "deg", DEG), ("yaw_rate_radps", "yaw_rate", "deg/s", DEG),
+        ("ay_body_mps2", "lateral_acceleration", "m/s^2", 1.0), ("beta_rad", "sideslip_angle", "deg", DEG),
+        ("roll_rad", "roll_angle", "deg", DEG), ("fl_steer_rad", "front_left_wheel_steer", "deg", DEG)))
+    t = res["time"]
+    window = man.condition("steady_window_s", 1.0)
+    metrics = []
+    for ch, name, scale, unit in (("yaw_rate_radps", "yaw_rate", DEG, "deg/s"), ("ay_body_mps2", "ay", 1.0, "m/s^2")):
+        m = handling.step_response_metrics(t, res["delta_sw_rad"], res[ch], steady_window_s=window)
+        metrics += [(f"{name}_steady_state", m["steady_state_value"] * scale, unit),
+                    (f"{name}_response_time", m["response_time_s"], "s"),
+                    (f"{name}_peak_response_time", m["peak_response_time_s"], "s"),
+                    (f"{name}_overshoot", m["overshoot_percent"], "%")]
+    late = t >= t[-1] - window
+    metrics.append(("yaw_rate_gain_steady", float(np.mean(res["yaw_rate_radps"][late]) / np.mean(res["delta_sw_rad"][late])), "1/s"))
+    metrics.append(("wheel_steer_per_steering_wheel", float(np.mean(res["fl_steer_rad"][late] + res["fr_steer_rad"][late])
+                                                             / 2 / np.mean(res["delta_sw_rad"][late])), "-"))
+    return {"rows": rows, "metrics": metrics}
+
+
+def point_j_turn(load_state, timing: Timing):
+    man = load_manoeuvre("iso7401-j-turn")
+    sig = replace(man.inputs.steering_wheel_rad, amplitude=math.radians(J_TURN_STEER_DEG))
+    return _step_point(man.with_inputs(steering_wheel_rad=sig), load_state, timing)
+
+
+def point_steering_step(load_state, compliance, timing: Timing):
+    return _step_point(load_manoeuvre("fig3-5-steering-step"), load_state, timing, stiff=compliance == "rigid")
+
+
+# --- straight braking ----------------------------------------------------------------------------
+
+def point_braking(load_state, speed_kmh, timing: Timing):
+    man = load_manoeuvre("braking-straight")
+    brake = Step(STRAIGHT_BRAKE_TORQUE_NM, t_start_s=timing.settle_s, ramp_time_s=man.inputs.brake_torque_Nm.ramp_time_s)
+    man = man.with_inputs(brake_torque_Nm=brake)
+    car = _car(load_state)
+    V = speed_kmh / 3.6 if speed_kmh else man.speed_mps
+    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, event_s=timing.settle_s)
+    t = res["time"]
+    # "the line": the direction of travel at the brake onset (the straight run's start transient
+    # leaves the car yawed by ~1e-3 rad, 5 cm over a 50 m stop)
+    tb = timing.settle_s
+    xb, yb, psi = (float(np.interp(tb, t, res[k])) for k in ("x_m", "y_m", "yaw_rad"))
+    y_line = -(res["x_m"] - xb) * math.sin(psi) + (res["y_m"] - yb) * math.cos(psi)
+    m = handling.braking_metrics(t, res["v_body_mps"], tb, y_m=y_line, stop_speed_mps=man.condition("stop_speed_mps"))
+    rows = []
+    _histories(rows, res, t0=timing.settle_s - 0.2, every=2, channels=(
+        ("v_body_mps", "speed", "m/s", 1.0), ("ax_mps2", "longitudinal_acceleration", "m/s^2", 1.0),
+        ("yaw_rate_radps", "yaw_rate", "deg/s", DEG),
+        ("pitch_rad", "pitch_angle", "deg", DEG), ("fl_kappa", "front_left_slip_ratio", "-", 1.0),
+        ("rl_kappa", "rear_left_slip_ratio", "-", 1.0)))
+    keep = t >= tb - 0.2
+    _series(rows, "lateral_position", t[keep] - (tb - 0.2), y_line[keep], "m", "time", "s", 2)
+    metrics = [("initial_speed", m["initial_speed_mps"] * 3.6, "km/h"), ("stopping_distance", m["stopping_distance_m"], "m"),
+               ("stopping_time", m["stopping_time_s"], "s"), ("mean_deceleration", m["mean_deceleration_mps2"], "m/s^2"),
+               ("mean_deceleration_over_distance", m["mean_deceleration_over_distance_mps2"], "m/s^2"),
+               ("mfdd", m["mfdd_mps2"], "m/s^2"), ("lateral_drift", m["lateral_drift_m"], "m"),
+               ("max_lateral_drift", m["max_lateral_drift_m"], "m"),
+               ("brake_torque_total", STRAIGHT_BRAKE_TORQUE_NM, "N m")]
+    return {"rows": rows, "metrics": metrics}
+
+
+# --- ISO 7975 brake in a turn, power-off ---------------------------------------------------------
+
+def _turn_point(man, load_state, timing, brake_signal=None):
+    R = man.condition("radius_m")
+    V = math.sqrt(man.condition("lateral_acceleration_mps2") * R)
+    car = _car(load_state)
+    if brake_signal is not None:
+        man = man.with_inputs(brake_torque_Nm=brake_signal(car))
+    event = timing.settle_s
+    # the driver on the circle with the feed-forward of the steady-state test, then the wheel held
+    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, event_s=event, follower=_driver(car, man))
+    after = man.condition("evaluation_after_event_s")
+    m = handling.turn_event_metrics(res["time"], event, res["yaw_rate_radps"], res["ay_body_mps2"], res["v_body_mps"],
+                                    res["beta_rad"], times_after_s=(after,), initial_window_s=0.5)
+    rows = []
+    _histories(rows, res, t0=event - 1.0, every=2, channels=(
+        ("yaw_rate_radps", "yaw_rate", "deg/s", DEG), ("ay_body_mps2", "lateral_acceleration", "m/s^2", 1.0),
+        ("v_body_mps", "speed", "m/s", 1.0), ("ax_mps2", "longitudinal_acceleration", "m/s^2", 1.0),
+        ("beta_rad", "sideslip_angle", "deg", DEG), ("delta_sw_rad", "steering_wheel_angle", "deg", DEG)))
+    tag = f"{after:g}s"
+    metrics = [("ay_initial", m["ay_initial_mps2"], "m/s^2"), ("yaw_rate_initial", m["yaw_rate_initial_deg_per_s"], "deg/s"),
+               (f"yaw_rate_ratio_at_{tag}", m[f"yaw_rate_ratio_at_{tag}"], "-"),
+               (f"ay_ratio_at_{tag}", m[f"ay_ratio_at_{tag}"], "-"),
+               (f"yaw_rate_difference_at_{tag}", m[f"yaw_rate_difference_at_{tag}_deg_per_s"], "deg/s"),
+               (f"ay_difference_at_{tag}", m[f"ay_difference_at_{tag}_mps2"], "m/s^2"),
+               (f"mean_deceleration_to_{tag}", m[f"mean_deceleration_to_{tag}_mps2"], "m/s^2"),
+               (f"sideslip_change_at_{tag}", m[f"sideslip_change_at_{tag}_deg"], "deg")]
+    return {"rows": rows, "metrics": metrics}
+
+
+def point_brake_in_turn(load_state, deceleration_mps2, timing: Timing):
+    man = load_manoeuvre("iso7975-brake-in-turn")
+    ramp = man.inputs.brake_torque_Nm.ramp_time_s
+
+    def brake(car):
+        # total brake torque for the wanted deceleration: m a r with the tyre's loaded radius
+        mass = car.vehicle.mass_case(car.case).total_mass_kg
+        return Step(mass * deceleration_mps2 * car.tyre.axle_height_m, t_start_s=timing.settle_s, ramp_time_s=ramp)
+    out = _turn_point(man, load_state, timing, brake)
+    out["metrics"].append(("deceleration_step", deceleration_mps2, "m/s^2"))
+    return out
+
+
+def point_power_off(load_state, timing: Timing):
+    return _turn_point(load_manoeuvre("iso7975-power-off"), load_state, timing)
+
+
+# --- ISO 12021-1 crosswind -----------------------------------------------------------------------
+
+def point_crosswind(load_state, application, timing: Timing):
+    """``application``: ``front_to_rear`` (the wind zone loads the part of the car inside it, as the
+    real test does) or ``at_cog`` (the thesis's simulation: the whole force at the CoG while the CoG is
+    in the zone)."""
+    man = load_manoeuvre("iso12021-crosswind")
+    car = _car(load_state)
+    g = car.vehicle.global_
+    x_cog0 = float(car.vehicle.mass_case(load_state).body_cog_m[0])
+    start = x_cog0 + timing.settle_s * man.speed_mps     # zone entry: the settling run ahead of the CoG
+    length = man.condition("wind_zone_length_m")
+    force = side_force_N(man.condition("wind_speed_mps"), man.condition("side_area_m2"),
+                         man.condition("side_force_coefficient_ratio"))
+    front = -x_cog0 + man.condition("car_front_ahead_of_front_axle_m")
+    if application == "front_to_rear":
+        zone = CrosswindZone(start, length, force, g.length_m, front)
+
+        def load(t, st):
+            return zone.load(st["x"])
+    else:
+        def load(t, st):
+            return (force if start <= st["x"] <= start + length else 0.0), 0.0
+    res = _drive(car, man, t_end_s=timing.duration_s, chassis_load=load)
+    rows = []
+    x = res["x_m"] - start
+    for ch, q, unit, scale in (("y_m", "lateral_position", "m", 1.0), ("yaw_rate_radps", "yaw_rate", "deg/s", DEG),
+                               ("ay_body_mps2", "lateral_acceleration", "m/s^2", 1.0)):
+        _series(rows, q, x, res[ch] * scale, unit, "distance_from_zone_entry", "m", 3)
+    after = tuple(d for d in man.condition("distances_after_zone_m") if start + length + d <= res["x_m"][-1])
+    m = handling.crosswind_metrics(res["time"], res["x_m"], res["y_m"], res["yaw_rate_radps"], start, length,
+                                   ay_mps2=res["ay_body_mps2"], distances_after_zone_m=after or (0.0,))
+    metrics = [("side_force", force, "N"), ("peak_yaw_rate", m["peak_yaw_rate_deg_per_s"], "deg/s"),
+               ("peak_ay", m["peak_ay_mps2"], "m/s^2")]
+    for d in after:
+        metrics.append((f"lateral_deviation_{d:g}m_after_zone", m[f"lateral_deviation_{d:g}m_after_zone_m"], "m"))
+    return {"rows": rows, "metrics": metrics}

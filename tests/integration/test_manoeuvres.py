@@ -1,0 +1,109 @@
+"""Validation manoeuvres on the rolling car (issue 7): physical checks against independent references.
+
+The references are written here: the Ackermann steering-wheel angle i L / R, a straight stop's zero
+drift (symmetry), the coherence of a linear response, and the steady-state yaw-rate gain of a linear
+bicycle model built from the car's own axle cornering stiffnesses (measured in the same run as the
+lateral force per slip angle of each axle) and its own wheel steer angles.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from nu_exudyn.driver.manoeuvres import load_manoeuvre
+from nu_exudyn.params.vehicle import load_vehicle
+from nu_exudyn.studies import manoeuvre_tests as mt
+from nu_exudyn.studies.manoeuvres import loaded_vs_unloaded, tidy
+
+CAR = load_vehicle()
+G = CAR.global_
+
+
+def _metric(out, name):
+    return next(v for q, v, _ in out["metrics"] if q == name)
+
+
+def _row(out, quantity):
+    return next(y for q, x, y, *_ in out["rows"] if q == quantity)
+
+
+@pytest.mark.slow
+def test_low_lateral_acceleration_steering_angle_approaches_ackermann():
+    """ISO 4138 on R = 100 m: the steering-wheel angle extrapolated from the two lowest steps to
+    a_y = 0 is the Ackermann angle i L / R (Table A.2: i = 18.3), within 5 %."""
+    pts = [mt.point_steady_circular("unloaded", ay, mt.Timing(4.5, 7.5)) for ay in (0.5, 1.0)]
+    ay = [next(x for q, x, *_ in p["rows"] if q == "steering_wheel_angle") for p in pts]
+    sw = [_row(p, "steering_wheel_angle") for p in pts]
+    assert all(_row(p, "holds_circle") == 1.0 for p in pts)
+    intercept = sw[0] - ay[0] * (sw[1] - sw[0]) / (ay[1] - ay[0])
+    ackermann = math.degrees(G.steer_ratio * G.wheelbase_m / 100.0)
+    assert intercept == pytest.approx(ackermann, rel=0.05)
+
+
+@pytest.mark.slow
+def test_straight_braking_stops_on_the_line():
+    """From 100 km/h with the steering wheel held straight the car stops within 0.1 m of its line (the
+    direction of travel at the brake onset): a symmetric car under symmetric brakes."""
+    out = mt.point_braking("unloaded", 100.0, mt.Timing(1.5, 6.0))
+    assert _metric(out, "initial_speed") == pytest.approx(100.0, abs=0.5)
+    assert abs(_metric(out, "lateral_drift")) < 0.1
+    assert _metric(out, "max_lateral_drift") < 0.1
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="issue 7 finding: the car's 1.4-1.7 Hz roll/yaw mode is nearly "
+                   "undamped (loaded: unstable), driven by the rear wheels' roll steer of the untuned rear "
+                   "axle; at 100 km/h it dominates the response and the coherence drops to ~0.03")
+def test_random_steer_coherence_in_the_linear_band():
+    """ISO 7401 random steer at 100 km/h below 4 m/s^2: yaw rate and a_y are linear responses of the
+    steering, coherence > 0.9 over 0.2-3 Hz (60 s of input, 10 s Welch segments)."""
+    out = mt.point_random_steer("unloaded", mt.Timing(2.0, 62.0), segment_s=10.0)
+    assert _metric(out, "max_abs_ay") < 4.0
+    for name in ("yaw_rate_per_steer", "ay_per_steer"):
+        assert _metric(out, f"{name}_min_coherence_0.2_3hz") > 0.9, name
+
+
+def test_yaw_rate_gain_matches_a_bicycle_model_of_the_cars_own_axles():
+    """Linear range (steering step at 50 km/h, a_y ~ 1 m/s^2): the steady yaw rate equals the bicycle
+    model's V (delta_f - delta_r) / (L + K V^2), K = (m/L)(b/C1 - a/C2), with C1, C2 the axle
+    cornering stiffnesses (sum of lateral forces / mean lagged slip angle of the axle) and delta_f,
+    delta_r the road-wheel angles, all read from the car in the same window; within 5 %."""
+    from nu_exudyn.models.bicycle import bicycle_from_vehicle
+    from nu_exudyn.vehicle.manoeuvre import drive
+    from nu_exudyn.vehicle.rolling_car import RollingCar
+    man = load_manoeuvre("fig3-5-steering-step")
+    car = RollingCar()
+    res = drive(car, man, t_end_s=3.0, step_s=mt.STEP_S, record_every=5)
+    t = res["time"]
+    late = t >= t[-1] - 1.25           # two periods of the 1.6 Hz roll/yaw mode
+
+    def mean(*keys):
+        return float(np.mean(sum(res[k][late] for k in keys) / len(keys)))
+    C1 = -(mean("fl_Fy_N") + mean("fr_Fy_N")) / mean("fl_alpha_rad", "fr_alpha_rad")
+    C2 = -(mean("rl_Fy_N") + mean("rr_Fy_N")) / mean("rl_alpha_rad", "rr_alpha_rad")
+    ref = bicycle_from_vehicle("unloaded", CAR)
+    L, V = G.wheelbase_m, mean("v_body_mps")
+    K = ref.mass_kg / L * (ref.b_m / C1 - ref.a_m / C2)
+    delta = mean("fl_steer_rad", "fr_steer_rad") - mean("rl_steer_rad", "rr_steer_rad")
+    r_bicycle = V * delta / (L + K * V * V)
+    assert mean("ay_body_mps2") < 2.0                       # linear range
+    assert mean("yaw_rate_radps") == pytest.approx(r_bicycle, rel=0.05)
+
+
+def test_loaded_versus_unloaded_sentence_follows_the_numbers():
+    """The sentence of the report says what the gradients say, either way round."""
+    base = {"understeer_gradient_deg_per_mps2@unloaded": 0.3, "sideslip_gradient_deg_per_mps2@unloaded": -0.3}
+    more = loaded_vs_unloaded({**base, "understeer_gradient_deg_per_mps2@loaded": 0.5,
+                               "sideslip_gradient_deg_per_mps2@loaded": -0.4})
+    less = loaded_vs_unloaded({**base, "understeer_gradient_deg_per_mps2@loaded": 0.1,
+                               "sideslip_gradient_deg_per_mps2@loaded": -0.2})
+    assert "is more understeered" in more and "grows larger" in more
+    assert "is less understeered" in less and "grows smaller" in less
+    assert "rear cornering stiffness" in more
+    assert loaded_vs_unloaded(base) == ""
+
+
+def test_tidy_variant_survives_a_csv_round_trip():
+    import pandas as pd
+    df = pd.DataFrame({"variant": [float("nan"), 100.0, "rigid"]})
+    assert list(tidy(df)["variant"]) == ["", "100", "rigid"]
