@@ -119,3 +119,29 @@ def test_random_steer_file_keeps_the_reference_car_below_4mps2():
     for case in ("unloaded", "loaded"):
         res = bicycle_from_vehicle(case).simulate(m.speed_mps, t, m.inputs.steering_wheel_rad)
         assert 2.0 < np.max(np.abs(res["ay_mps2"])) < m.condition("max_lateral_acceleration_mps2")
+
+
+def test_manoeuvre_runner_open_loop_and_crosswind_match_lsim():
+    """run_on_bicycle wires the file's inputs as the model's own lsim solution does (J-turn), and the
+    crosswind file's front-to-rear load as the same load written as a function of time (x = V t)."""
+    from nu_exudyn.analysis.handling import crosswind_metrics
+    from nu_exudyn.driver import crosswind_zone_for, load_manoeuvre, run_on_bicycle
+    jt = load_manoeuvre("iso7401-j-turn")
+    cl = run_on_bicycle(jt, UNDER, dt_s=0.001)
+    ol = UNDER.simulate(jt.speed_mps, cl["time_s"], jt.inputs.steering_wheel_rad)
+    assert np.max(np.abs(cl["yaw_rate_radps"] - ol["yaw_rate_radps"])) < 5e-3 * np.max(ol["yaw_rate_radps"])
+    cw = load_manoeuvre("iso12021-crosswind")
+    cl = run_on_bicycle(cw, UNDER, dt_s=0.001)
+    t = cl["time_s"]
+    zone = crosswind_zone_for(cw, 4.775, UNDER.a_m)
+    fy, mz = zone.load(cw.speed_mps * t)
+    assert np.max(fy) == pytest.approx(0.5 * 1.2 * 18.0 ** 2 * cw.condition("side_area_m2")
+                                       * cw.condition("side_force_coefficient_ratio"), rel=1e-6)
+    ol = UNDER.simulate(cw.speed_mps, t, None, lateral_force_N=fy, yaw_moment_Nm=mz)
+    args = (cw.condition("wind_zone_start_m"), cw.condition("wind_zone_length_m"))
+    m_cl = crosswind_metrics(t, cl["x_m"], cl["y_m"], cl["yaw_rate_radps"], *args)
+    m_ol = crosswind_metrics(t, ol["x_m"], ol["y_m"], ol["yaw_rate_radps"], *args)
+    assert m_cl["lateral_deviation_20m_after_zone_m"] > 0.0      # pushed downwind
+    assert m_cl["lateral_deviation_20m_after_zone_m"] == pytest.approx(m_ol["lateral_deviation_20m_after_zone_m"],
+                                                                       rel=2e-2)
+    assert m_cl["peak_yaw_rate_deg_per_s"] == pytest.approx(m_ol["peak_yaw_rate_deg_per_s"], rel=2e-2)

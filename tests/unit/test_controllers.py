@@ -169,3 +169,13 @@ def test_path_follower_puts_a_tyre_slip_car_on_the_iso4138_circle():
     pts = np.array(pts)
     g = steady_state_gradients(pts[:, 0], pts[:, 1], car.steering_ratio, ay_fit_range_mps2=(0.0, 8.5))
     assert g["understeer_gradient_deg_per_mps2"] == pytest.approx(car.understeer_gradient_deg_per_mps2, rel=0.01)
+
+
+def test_polyline_runs_on_straight_beyond_its_ends():
+    from nu_exudyn.driver import Polyline
+    p = Polyline((0.0, 1.0, 2.0), (0.0, 0.0, 1.0))
+    assert p.nearest(-3.0, 0.5) == pytest.approx((-3.0, 0.5))
+    s, off = p.nearest(5.0, 4.2, s_hint=2.0)
+    assert s == pytest.approx(1.0 + 4.1 * math.sqrt(2.0)) and off == pytest.approx(0.1 * math.sqrt(2.0))
+    assert p.point(s) == pytest.approx((5.0 + 0.1, 4.2 - 0.1))   # the foot of the perpendicular
+    assert p.nearest(1.0, -0.2) == pytest.approx((1.0, -0.2))

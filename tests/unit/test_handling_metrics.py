@@ -230,3 +230,39 @@ def test_crosswind_zone_loads_front_to_rear():
     # and on the whole the load acted at the car's middle: integral of M = F_full * zone * (overhang - length/2)
     assert np.sum(mz) * dx == pytest.approx(1000.0 * 28.3 * (2.4 - 0.5 * 4.775), rel=1e-3)
     assert zone.load(55.0) == pytest.approx((1000.0, 1000.0 * (2.4 - 0.5 * 4.775)))
+
+
+def test_ackermann_share_of_ideal_parallel_and_half_linkages():
+    from nu_exudyn.analysis.handling import ackermann_metrics
+    L, T = 2.83, 1.516
+    di = np.radians(np.linspace(0.0, 35.0, 36))
+    # ideal geometry written out: the outer wheel's turn centre on the rear-axle line, offset by the track
+    ideal = np.array([math.atan(L / (L / math.tan(x) + T)) if x > 0 else 0.0 for x in di])
+    assert ackermann_metrics(di, ideal, L, T)["ackermann_percent"] == pytest.approx(100.0)
+    assert ackermann_metrics(di, di, L, T)["ackermann_percent"] == pytest.approx(0.0, abs=1e-12)
+    half = ackermann_metrics(di, 0.5 * (di + ideal), L, T)
+    assert half["ackermann_percent"] == pytest.approx(50.0)
+    assert np.nanmax(np.abs(half["ackermann_percent_per_point"] - 50.0)) < 1e-9
+
+
+def test_steady_state_point_means_and_drift():
+    from nu_exudyn.analysis.handling import steady_state_point
+    t = np.linspace(0.0, 10.0, 1001)
+    p = steady_state_point(t, 3.0, ay_mps2=4.0 + 0.1 * np.sin(2 * math.pi * t), roll_rad=0.01 * t)
+    assert p["ay_mps2"] == pytest.approx(4.0, abs=1e-3) and p["ay_mps2_drift"] == pytest.approx(0.2, rel=1e-3)
+    assert p["roll_rad"] == pytest.approx(0.085) and p["roll_rad_drift"] == pytest.approx(0.03)
+
+
+def test_frf_characteristics_of_a_second_order_system():
+    from nu_exudyn.analysis.handling import frf_characteristics
+    fn, z = 1.3, 0.25
+    f = np.linspace(0.0, 4.0, 4001)
+    s = 2j * math.pi * f
+    wn = 2 * math.pi * fn
+    h = wn ** 2 / (s ** 2 + 2 * z * wn * s + wn ** 2)
+    res = frf_characteristics(f, np.abs(h), np.angle(h, deg=True))
+    assert res["resonance_frequency_hz"] == pytest.approx(fn * math.sqrt(1 - 2 * z * z), abs=1e-3)
+    assert res["peak_gain_ratio"] == pytest.approx(1 / (2 * z * math.sqrt(1 - z * z)), rel=1e-4)
+    r = 1.0 / fn
+    assert res["phase_at_1hz_deg"] == pytest.approx(-math.degrees(math.atan2(2 * z * r, 1 - r * r)), abs=1e-3)
+    assert res["low_frequency_gain"] == pytest.approx(1.0)

@@ -77,6 +77,46 @@ def steady_state_gradients(ay_mps2, steering_wheel_rad, steering_ratio, beta_rad
     return out
 
 
+def steady_state_point(t_s, window_s, **channels) -> dict:
+    """One ISO 4138 point from a run: the mean of each channel over the last ``window_s`` (ISO 4138:
+    a condition held steady for at least 3 s) and its drift there (largest minus smallest) as
+    ``{name}_drift`` so a study can refuse a point that has not settled."""
+    d = _arrays("steady_state_point", t_s=t_s, **channels)
+    t = d.pop("t_s")
+    late = t >= t[-1] - window_s
+    if np.count_nonzero(late) < 2:
+        raise InputError("steady_state_point", "window_s", f"fewer than two samples in the last {window_s} s")
+    out = {}
+    for name, x in d.items():
+        if x is not None:
+            out[name] = float(np.mean(x[late]))
+            out[f"{name}_drift"] = float(np.ptp(x[late]))
+    return out
+
+
+def ackermann_metrics(inner_rad, outer_rad, wheelbase_m, track_m, min_inner_rad=math.radians(2.0)) -> dict:
+    """Ackermann share of a steering linkage from its inner and outer road-wheel angles (thesis
+    section 3.1 p. 24, Fig. 3.6: "around 50 percent").
+
+    Ideal (100 %) Ackermann: cot(delta_o) = cot(delta_i) + track / wheelbase (both wheels turning about
+    a point on the rear-axle line). Per point: percent = (delta_i - delta_o) / (delta_i - delta_o,ideal)
+    x 100 (0 % = parallel steer); overall: the least-squares ratio over the points with inner angle
+    above ``min_inner_rad`` (near zero both differences vanish). Angles as magnitudes for one turn.
+    """
+    d = _arrays("ackermann_metrics", inner_rad=inner_rad, outer_rad=outer_rad)
+    di, do = np.abs(d["inner_rad"]), np.abs(d["outer_rad"])
+    with np.errstate(divide="ignore"):
+        ideal = np.where(di > 0.0, np.arctan(1.0 / (1.0 / np.tan(di) + track_m / wheelbase_m)), 0.0)
+    actual_gap, ideal_gap = di - do, di - ideal
+    sel = di >= min_inner_rad
+    if not sel.any():
+        raise InputError("ackermann_metrics", "inner_rad", f"no inner angle above {math.degrees(min_inner_rad):g} deg")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        per_point = np.where(sel, 100.0 * actual_gap / ideal_gap, np.nan)
+    overall = 100.0 * float(np.dot(actual_gap[sel], ideal_gap[sel]) / np.dot(ideal_gap[sel], ideal_gap[sel]))
+    return {"outer_ideal_rad": ideal, "ackermann_percent_per_point": per_point, "ackermann_percent": overall}
+
+
 def bicycle_sideslip(a_m, b_m, mass_kg, speed_mps, radius_m, rear_cornering_stiffness_N_per_rad) -> dict:
     """The bicycle-model side-slip angle the thesis quotes (section 3.4, p. 38):
 

@@ -62,7 +62,7 @@ class Circle:
 
 @dataclass(frozen=True)
 class Polyline:
-    """A path through points (``x_m``, ``y_m``) (tuples; beyond the ends it continues straight)."""
+    """A path through points (``x_m``, ``y_m``) (tuples); beyond its ends it runs on straight."""
 
     x_m: tuple
     y_m: tuple
@@ -111,7 +111,14 @@ class Polyline:
         py = np.asarray(self.y_m[lo:hi + 1])
         dx, dy = np.diff(px), np.diff(py)
         seg2 = dx * dx + dy * dy
-        f = np.clip(((x - px[:-1]) * dx + (y - py[:-1]) * dy) / seg2, 0.0, 1.0)
+        f = ((x - px[:-1]) * dx + (y - py[:-1]) * dy) / seg2
+        # beyond the first and last point the path runs on straight, so s runs on too
+        f_lo, f_hi = np.zeros_like(f), np.ones_like(f)
+        if lo == 0:
+            f_lo[0] = -np.inf
+        if hi == len(self._s) - 1:
+            f_hi[-1] = np.inf
+        f = np.clip(f, f_lo, f_hi)
         d2 = (x - px[:-1] - f * dx) ** 2 + (y - py[:-1] - f * dy) ** 2
         j = int(np.argmin(d2))
         s = float(self._s[lo + j] + f[j] * math.sqrt(seg2[j]))
