@@ -13,6 +13,8 @@ REQUIRED = {
     "kc-front": {"test", "quantity", "value", "unit", "target", "target_source"},
     "kc-rear": {"test", "quantity", "value", "unit", "target", "target_source"},
     "ch5-runout": CH5, "ch5-stiffness": CH5, "ch5-peak": CH5, "ch5-harmonic": CH5, "ch5-phase": CH5,
+    "ch5-accelerations": {"nonuniformity", "phase_rad", "speed_kmh", "ax_amp_mps2", "ay_amp_mps2", "az_amp_mps2",
+                          "rack_ay_rel_amp_mps2", "az_wk_rms_mps2", "ax_wd_rms_mps2"},
 }
 
 
@@ -30,6 +32,7 @@ def test_required_columns(quick_report):
 def test_chapter5_rows_cover_both_models_and_tyres(quick_report):
     out, _ = quick_report
     df = pd.read_csv(out / "ch5-phase" / "data.csv")
-    assert set(df["model"]) == {"fixed_axle", "quarter_car"}
+    assert set(df["model"]) == {"fixed_axle", "quarter_car", "full_vehicle"}
     assert set(df["tyre_model"]) == {"single_point", "rigid_ring"}
+    assert set(df[df["model"] == "full_vehicle"]["tyre_model"]) == {"single_point"}
     assert len(set(df["phase_rad"].round(6))) == 4

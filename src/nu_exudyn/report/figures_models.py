@@ -93,7 +93,7 @@ def ch5_accelerations(df, study, summary):
         part = ok[(ok["nonuniformity"] == name) & (ok["phase_rad"].fillna(-1.0) == phase)]
         label = name if phase < 0 else f"{name}, theta = {phase / 3.141592653589793:.2g} pi"
         for ax, (col, _) in zip(axes.flat, _ACC_PANELS):
-            ax.plot(part["speed_kmh"], part[col], color=f"C{k}", marker=".", ms=3, label=label)
+            ax.plot(part["speed_kmh"], part[col], color=f"C{k}", marker="o", ms=4, label=label)
     for ax, (col, ylabel) in zip(axes.flat, _ACC_PANELS):
         ax.set_ylabel(ylabel, fontsize=8)
         ax.set_ylim(bottom=0)
