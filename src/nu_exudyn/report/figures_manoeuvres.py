@@ -42,8 +42,9 @@ CAPTION_METRICS = {
                              "yaw_rate_per_steer_min_coherence_0.2_3hz", "max_abs_ay_mps2"),
     "iso3888-lane-change": ("max_abs_steering_wheel_angle_deg", "max_abs_ay_mps2", "max_abs_path_deviation_m"),
     "iso7401-j-turn": ("ay_steady_state_mps2", "yaw_rate_overshoot_percent", "yaw_rate_response_time_s",
-                       "ay_overshoot_percent", "ay_response_time_s"),
-    "fig3-5-steering-step": ("yaw_rate_gain_steady_1_per_s", "wheel_steer_per_steering_wheel", "yaw_rate_overshoot_percent"),
+                       "ay_overshoot_percent", "ay_response_time_s", "yaw_rate_swing_in_steady_window_deg_per_s"),
+    "fig3-5-steering-step": ("yaw_rate_gain_steady_1_per_s", "wheel_steer_per_steering_wheel", "yaw_rate_overshoot_percent",
+                             "yaw_rate_swing_in_steady_window_deg_per_s"),
     "braking-straight": ("stopping_distance_m", "stopping_time_s", "mean_deceleration_mps2", "mfdd_mps2",
                          "lateral_drift_m"),
     "iso7975-brake-in-turn": ("ay_initial_mps2", "mean_deceleration_to_1s_mps2", "yaw_rate_ratio_at_1s",
@@ -55,8 +56,16 @@ CAPTION_METRICS = {
 }
 
 
+#: short axis names for quantities whose table name carries its unit
+SHORT = {"yaw_rate_per_steer_gain_1_per_s": "|yaw rate / steering-wheel angle|",
+         "ay_per_steer_gain_mps2_per_deg": "|a_y / steering-wheel angle|",
+         "roll_per_ay_gain_deg_per_mps2": "|roll angle / a_y|", "yaw_rate_per_steer_coherence": "coherence",
+         "front_left_slip_ratio": "slip ratio"}
+
+
 def _label(name, unit):
-    return f"{name.replace('_', ' ')} [{unit}]" if unit and unit != "-" else name.replace("_", " ") + " [-]"
+    text = SHORT.get(name, name.replace("_", " "))
+    return f"{text} [{unit}]" if unit and unit != "-" else f"{text} [-]"
 
 
 def _panel(ax, df, quantities):
@@ -71,7 +80,17 @@ def _panel(ax, df, quantities):
         lab = ", ".join(p for p in (ls, variant, q.replace("_", " ") if ref or len(quantities) > 1 else "") if p)
         ax.plot(g["x"], g["y"], marker="o" if many else None, ms=3, label=lab, **style)
         unit = unit or g["unit"].iloc[0]
-    ax.set_ylabel(_label(quantities[0] if len(quantities) == 1 else quantities[0].split("_per_")[0], unit), fontsize=8)
+    ax.set_ylabel(_label(quantities[0], unit), fontsize=8)
+    ys = df[df["quantity"].isin(quantities)]["y"].to_numpy(float)
+    ys = ys[np.isfinite(ys)]
+    if ys.size:
+        lo, hi = np.percentile(ys, [2, 98])
+        if max(abs(ys.min()), abs(ys.max())) > 3 * max(abs(lo), abs(hi), 1e-12):
+            # a car that spun: its values would flatten every other curve
+            pad = 0.3 * (hi - lo) + 1e-9
+            ax.set_ylim(lo - pad, hi + pad)
+            ax.text(0.99, 0.02, "axis clipped (a run left the range)", transform=ax.transAxes, fontsize=6,
+                    ha="right", color="grey")
     ax.grid(alpha=0.3)
     if ax.lines:
         ax.legend(fontsize=6)
@@ -81,6 +100,8 @@ def manoeuvre_figure(df, study, summary):
     from ..studies.manoeuvres import tidy
     df = tidy(df)
     curves = df[(df["status"] == "ok") & df["x"].notna()]
+    if study.name == "iso4138-steady-circular":
+        curves = _steady_points(curves)
     panels = PANELS.get(study.name, [])
     fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.1 * len(panels) + 0.8), squeeze=False)
     axes = axes[:, 0]
@@ -99,6 +120,15 @@ def manoeuvre_figure(df, study, summary):
     fig.suptitle(f"{study.title}\n(redoes thesis {study.figure})", fontsize=9)
     fig.tight_layout()
     return fig
+
+
+def _steady_points(curves):
+    """ISO 4138: one curve per load state through the steps where the car held the circle (a step is
+    a grid point of its own; a car that left the circle has no steady state to plot)."""
+    holds = curves[(curves["quantity"] == "holds_circle") & (curves["y"] > 0.5)]
+    held = set(zip(holds["load_state"], holds["variant"]))
+    keep = [(v == "" or (ls, v) in held) for ls, v in zip(curves["load_state"], curves["variant"])]
+    return curves[keep].assign(variant="")
 
 
 def _thesis_marks(axes, study, summary):

@@ -33,6 +33,9 @@ DRIVER_UNDERSTEER_RAD_PER_MPS2 = 0.009
 #: half the integral gain and a 0.2 s lag on the command (a driver's neuromuscular lag) hold the
 #: unloaded car steady to 0.5 deg (measured at 2 m/s^2)
 DRIVER_PREVIEW_S = 1.2
+#: ASSUMED random-steer peak [deg]: the manoeuvre file's 35 deg (sized on the bicycle reference) takes
+#: the car to 4.9 m/s^2 at its 1.4 Hz resonance, above the thesis's 4 m/s^2 linear bound (p. 36)
+RANDOM_STEER_PEAK_DEG = 25.0
 DRIVER_OFFSET_INTEGRAL_GAIN = 0.002
 DRIVER_LAG_S = 0.2
 #: ASSUMED total brake torque of the straight stop [N m]: the model has no ABS and with the 0.75 front
@@ -126,7 +129,7 @@ def _driver(car, man, preview_s=DRIVER_PREVIEW_S):
 def point_random_steer(load_state, timing: Timing, segment_s=20.0):
     """H1 over Welch segments of ``segment_s`` (20 s: 0.05 Hz resolution, ample below 4 Hz)."""
     man = load_manoeuvre("iso7401-random-steer")
-    sig = man.inputs.steering_wheel_rad
+    sig = replace(man.inputs.steering_wheel_rad, peak=math.radians(RANDOM_STEER_PEAK_DEG))
     duration = timing.duration_s - timing.settle_s
     seg = min(segment_s, duration / 2.0)
     if duration < sig.duration_s:
@@ -229,6 +232,8 @@ def _step_point(man, load_state, timing, stiff=False):
                     (f"{name}_peak_response_time", m["peak_response_time_s"], "s"),
                     (f"{name}_overshoot", m["overshoot_percent"], "%")]
     late = t >= t[-1] - window
+    # what is left of the roll/yaw oscillation in the "steady" window (0 for a settled car)
+    metrics.append(("yaw_rate_swing_in_steady_window", float(np.ptp(res["yaw_rate_radps"][late])) * DEG, "deg/s"))
     metrics.append(("yaw_rate_gain_steady", float(np.mean(res["yaw_rate_radps"][late]) / np.mean(res["delta_sw_rad"][late])), "1/s"))
     metrics.append(("wheel_steer_per_steering_wheel", float(np.mean(res["fl_steer_rad"][late] + res["fr_steer_rad"][late])
                                                              / 2 / np.mean(res["delta_sw_rad"][late])), "-"))

@@ -187,33 +187,33 @@ def _derived_rows(study, df) -> list:
     R = 100.0
     out = []
     for ls in LOAD_STATES:
-        sw, beta, roll = (_curve(df, ls, q) for q in ("steering_wheel_angle", "sideslip_angle", "roll_angle"))
-        holds = _curve(df, ls, "holds_circle")
+        sw = _curve(df, ls, "steering_wheel_angle")
+        pts = sw[["x", "y"]].rename(columns={"y": "sw"})
+        for q, col in (("sideslip_angle", "beta"), ("roll_angle", "roll"), ("holds_circle", "holds"),
+                       ("steering_wheel_spread_in_window", "spread")):
+            pts = pts.merge(_curve(df, ls, q)[["x", "y"]].rename(columns={"y": col}), on="x")
         base = {"load_state": ls, "variant": "", "status": "ok", "error": "", "x_name": "", "x_unit": "",
                 "thesis_value": math.nan}
 
         def metric(q, y, unit, thesis=math.nan):
             out.append({**base, "quantity": q, "x": math.nan, "y": float(y), "unit": unit, "thesis_value": thesis})
-        held = holds[holds["y"] > 0.5]
+        held = pts[pts["holds"] > 0.5]
         if len(held):
             metric("max_ay_on_circle", held["x"].max(), "m/s^2", 8.0 if ls == "unloaded" else math.nan)
-        ok = sw["x"].isin(held["x"]) if len(held) else sw["x"] == sw["x"]
-        if ok.sum() >= 2:
-            try:
-                grad = handling.steady_state_gradients(
-                    sw["x"][ok].to_numpy(), np.radians(sw["y"][ok].to_numpy()), g.steer_ratio,
-                    beta_rad=np.radians(beta["y"][ok].to_numpy()), roll_rad=np.radians(roll["y"][ok].to_numpy()),
-                    wheelbase_m=g.wheelbase_m, radius_m=R)
-            except Exception as exc:  # noqa: BLE001 - fewer than two points in the linear range
-                metric("gradients_error_" + type(exc).__name__, math.nan, "-")
-                grad = {}
+        fit = held[held["x"] <= 4.0]
+        if len(fit):
+            metric("max_steering_wheel_spread_in_fit", fit["spread"].max(), "deg")
+        if len(fit) >= 2:
+            grad = handling.steady_state_gradients(
+                fit["x"].to_numpy(), np.radians(fit["sw"].to_numpy()), g.steer_ratio,
+                beta_rad=np.radians(fit["beta"].to_numpy()), roll_rad=np.radians(fit["roll"].to_numpy()),
+                wheelbase_m=g.wheelbase_m, radius_m=R)
             for k, unit in (("understeer_gradient_deg_per_mps2", "deg/(m/s^2)"),
                             ("steering_wheel_angle_gradient_deg_per_mps2", "deg/(m/s^2)"),
                             ("steering_wheel_angle_at_zero_ay_deg", "deg"), ("ackermann_steering_wheel_angle_deg", "deg"),
                             ("sideslip_gradient_deg_per_mps2", "deg/(m/s^2)"), ("sideslip_at_zero_ay_deg", "deg"),
                             ("roll_gradient_deg_per_mps2", "deg/(m/s^2)")):
-                if k in grad:
-                    metric(k.rsplit("_deg", 1)[0] if k.endswith(("_deg_per_mps2", "_deg")) else k, grad[k], unit)
+                metric(k.rsplit("_deg", 1)[0], grad[k], unit)
         # the bicycle-model side slip the thesis quotes, with the car's own data (rear axle C2 from the
         # Magic Formula at the rear corner loads), over the a_y range of the points: ISO sign (+ left)
         ref = bicycle_from_vehicle(ls, car)
@@ -268,6 +268,11 @@ def loaded_vs_unloaded(summary) -> str:
         beta = {ls: summary[f"sideslip_gradient_deg_per_mps2@{ls}"] for ls in LOAD_STATES}
     except KeyError:
         return ""
+    spread = {ls: summary.get(f"max_steering_wheel_spread_in_fit_deg@{ls}", 0.0) for ls in LOAD_STATES}
+    unsteady = [ls for ls in LOAD_STATES if spread[ls] > 10.0]
+    caveat = "" if not unsteady else (
+        "; but the " + " and ".join(unsteady) + " car's points are not steady (the steering wheel swings by up "
+        f"to {max(spread[ls] for ls in unsteady):.0f} deg within the averaging window), so the comparison is rough")
     more = "more" if eta["loaded"] > eta["unloaded"] else "less"
     # beta falls (ISO sign, left turn) with a_y: a more negative gradient is a larger side slip
     larger = "larger" if abs(beta["loaded"]) > abs(beta["unloaded"]) else "smaller"
@@ -275,4 +280,4 @@ def loaded_vs_unloaded(summary) -> str:
             f"{eta['loaded']:.3g} against {eta['unloaded']:.3g} deg/(m/s^2)) and its side-slip angle grows "
             f"{larger} with lateral acceleration ({beta['loaded']:.3g} against {beta['unloaded']:.3g} deg/(m/s^2)); "
             "the thesis found its loaded side slip too high against the measurement and put it down to the "
-            "rear cornering stiffness C2 in the second term of beta = -b/R + a m V^2/(C2 l R) (p. 38)")
+            "rear cornering stiffness C2 in the second term of beta = -b/R + a m V^2/(C2 l R) (p. 38)" + caveat)
