@@ -43,8 +43,8 @@ _TESTS = {
         mt.Timing(0.5, 2.0), "iso7401-j-turn", "Fig. B.2",
         "Step steer (J-turn) at 100 km/h: overshoot and response times of yaw rate and a_y"),
     "braking-straight": (
-        mt.point_braking, [(ls, 100.0) for ls in LOAD_STATES], [("unloaded", 40.0)], mt.Timing(1.5, 6.5),
-        mt.Timing(0.3, 2.0), "braking-straight", "Table B.1",
+        mt.point_braking, [(ls, 100.0) for ls in LOAD_STATES], [("unloaded", 100.0)], mt.Timing(1.5, 6.5),
+        mt.Timing(0.3, 4.2), "braking-straight", "Table B.1",
         "Straight-line braking from 100 km/h: stopping distance, time, mean deceleration"),
     "iso7975-brake-in-turn": (
         mt.point_brake_in_turn, [(ls, a) for ls in LOAD_STATES for a in (2.0, 4.0, 6.0)], [("unloaded", 4.0)],
