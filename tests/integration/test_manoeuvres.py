@@ -58,9 +58,9 @@ def test_low_lateral_acceleration_steering_angle_approaches_the_linkage_ackerman
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 7 finding: the front linkage's small-angle ratio is 20.5 "
-                   "(hardpoints + pinion radius 0.0068 m/rad), not Table A.2's 18.3; the car's low-a_y "
-                   "intercept is 34.4 deg against 29.7 deg")
+@pytest.mark.xfail(strict=True, reason="issue 7 finding: the front linkage's small-angle ratio is 19.9 "
+                   "(committed hardpoints, pinion radius 0.0068 m/rad; 20.5 with the K&C retune in progress), "
+                   "not Table A.2's 18.3: the low-a_y intercept is 32.2 (34.4) deg against 29.7 deg")
 def test_low_lateral_acceleration_steering_angle_approaches_ackermann(low_ay_intercept):
     """Issue 7 acceptance: the low-a_y limit is L / R x the steering ratio of Table A.2 (18.3), within 5 %."""
     assert low_ay_intercept == pytest.approx(math.degrees(G.steer_ratio * G.wheelbase_m / 100.0), rel=0.05)
@@ -77,9 +77,9 @@ def test_straight_braking_stops_on_the_line():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 7 finding: the car's 1.4-1.7 Hz roll/yaw mode is nearly "
-                   "undamped (loaded: unstable), driven by the rear wheels' roll steer of the untuned rear "
-                   "axle; at 100 km/h it dominates the response and the coherence drops to ~0.03")
+@pytest.mark.xfail(strict=False, reason="issue 7 finding: with the K&C retune in progress (vehicle/bmw_e39.toml "
+                   "[rear.tuned]) the rear wheels roll-steer ~0.5 deg/deg and the 1.4 Hz roll/yaw mode is nearly "
+                   "undamped at 100 km/h (coherence ~0.01 at the resonance); see the issue 7 report")
 def test_random_steer_coherence_in_the_linear_band():
     """ISO 7401 random steer at 100 km/h below 4 m/s^2: yaw rate and a_y are linear responses of the
     steering, coherence > 0.9 over 0.2-3 Hz (60 s of input, 10 s Welch segments)."""
