@@ -41,15 +41,6 @@ class Study:
         if self.kind == "manoeuvre":           # issue 7: the validation manoeuvres (studies/manoeuvres.py)
             from .manoeuvres import manoeuvre_grid
             return manoeuvre_grid(self, quick)
-        if self.kind == "manoeuvre":           # issue 7: the validation manoeuvres (studies/manoeuvres.py)
-            from .manoeuvres import manoeuvre_grid
-            return manoeuvre_grid(self, quick)
-        if self.kind == "manoeuvre":           # issue 7: the validation manoeuvres (studies/manoeuvres.py)
-            from .manoeuvres import manoeuvre_grid
-            return manoeuvre_grid(self, quick)
-        if self.kind == "manoeuvre":           # issue 7: the validation manoeuvres (studies/manoeuvres.py)
-            from .manoeuvres import manoeuvre_grid
-            return manoeuvre_grid(self, quick)
         if self.kind == "frf_axle_height":
             freqs = self.quick_freqs_hz if quick else self.freqs_hz
             return [(v, f) for v in self.speeds_mps for f in freqs]
@@ -93,15 +84,6 @@ class Study:
             damper = tomllib.loads(qc.read_text()).get("values", {}).get("damper")
             if isinstance(damper, str):
                 files.append(vehicle_dir() / "dampers" / f"{damper}.csv")
-        if self.kind == "manoeuvre":
-            from .manoeuvres import manoeuvre_files
-            files += manoeuvre_files(self)
-        if self.kind == "manoeuvre":
-            from .manoeuvres import manoeuvre_files
-            files += manoeuvre_files(self)
-        if self.kind == "manoeuvre":
-            from .manoeuvres import manoeuvre_files
-            files += manoeuvre_files(self)
         if self.kind == "manoeuvre":
             from .manoeuvres import manoeuvre_files
             files += manoeuvre_files(self)
@@ -182,18 +164,6 @@ STUDIES = {s.name: s for s in [
           kind="conclusions", tyre="radial_vehicle",
           depends_on=("ch5-runout", "ch5-stiffness", "ch5-peak", "ch5-harmonic", "ch5-phase", "campbell")),
 ]}
-
-
-from .manoeuvres import manoeuvre_studies  # noqa: E402 - it builds on Study above
-STUDIES.update({s.name: s for s in manoeuvre_studies()})
-
-
-from .manoeuvres import manoeuvre_studies  # noqa: E402 - it builds on Study above
-STUDIES.update({s.name: s for s in manoeuvre_studies()})
-
-
-from .manoeuvres import manoeuvre_studies  # noqa: E402 - it builds on Study above
-STUDIES.update({s.name: s for s in manoeuvre_studies()})
 
 
 from .manoeuvres import manoeuvre_studies  # noqa: E402 - it builds on Study above

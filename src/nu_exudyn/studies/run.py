@@ -154,15 +154,6 @@ def _run_study(study, quick, jobs, tyre, progress, inputs):
     elif study.kind == "manoeuvre":
         from .manoeuvres import run_manoeuvre_study
         df = run_manoeuvre_study(study, quick, jobs, progress)
-    elif study.kind == "manoeuvre":
-        from .manoeuvres import run_manoeuvre_study
-        df = run_manoeuvre_study(study, quick, jobs, progress)
-    elif study.kind == "manoeuvre":
-        from .manoeuvres import run_manoeuvre_study
-        df = run_manoeuvre_study(study, quick, jobs, progress)
-    elif study.kind == "manoeuvre":
-        from .manoeuvres import run_manoeuvre_study
-        df = run_manoeuvre_study(study, quick, jobs, progress)
     elif study.kind == "fixed_axle_tyre_models":
         rows = map_points(partial(_tyre_model_point, law, Iw), grid, jobs, study.name, progress)
         df = pd.DataFrame(rows)
@@ -213,15 +204,6 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
     if study.kind == "ch5_accelerations":
         from .accelerations import accelerations_summary
         out.update(accelerations_summary(df))
-    if study.kind == "manoeuvre":
-        from .manoeuvres import manoeuvre_summary
-        out.update(manoeuvre_summary(study, df))
-    if study.kind == "manoeuvre":
-        from .manoeuvres import manoeuvre_summary
-        out.update(manoeuvre_summary(study, df))
-    if study.kind == "manoeuvre":
-        from .manoeuvres import manoeuvre_summary
-        out.update(manoeuvre_summary(study, df))
     if study.kind == "manoeuvre":
         from .manoeuvres import manoeuvre_summary
         out.update(manoeuvre_summary(study, df))
