@@ -14,8 +14,9 @@ ROWS = [
 
 
 def test_cited_expands_ranges():
-    assert cited("p. 51, Figs. 4.11-4.13") == {"4.11", "4.12", "4.13"}
-    assert cited("Table 3.1, Figs. 3.9, 3.10") == {"3.1", "3.9", "3.10"}
+    assert cited("p. 51, Figs. 4.11-4.13") == {"fig 4.11", "fig 4.12", "fig 4.13"}
+    assert cited("Table 3.1, Figs. 3.9, 3.10") == {"table 3.1", "fig 3.9", "fig 3.10"}
+    assert cited("Fig. B.1") != cited("Table B.1")
     assert cited("p. 58, section 5.1") == set()
 
 

@@ -63,6 +63,9 @@ def write_study(out: Path, run: StudyRun) -> Path:
     final = Path(out) / run.study.name
     with atomic_dir(final) as tmp:
         run.df.to_csv(tmp / "data.csv", index=False)
+        scalars = _scalar_rows(run.df)
+        if scalars is not None:
+            scalars.to_csv(tmp / "summary.csv", index=False)
         try:
             fig = study_figure(run.df, run.study, run.summary)
         except Exception as exc:  # noqa: BLE001 - one study's broken figure must not sink the report
@@ -71,6 +74,16 @@ def write_study(out: Path, run: StudyRun) -> Path:
         save(fig, tmp / "figure.png")
         write_json(tmp / "summary.json", run.summary)
     return final
+
+
+def _scalar_rows(df):
+    """The scalar metrics of a tidy long table (``quantity, x, y, unit``: the rows without x), as
+    ``summary.csv`` beside data.csv (issue 7); None for other tables."""
+    if not {"quantity", "x", "y", "unit"} <= set(df.columns):
+        return None
+    rows = df[df["x"].isna()]
+    keep = [c for c in ("load_state", "variant", "status", "quantity", "y", "unit", "thesis_value") if c in rows]
+    return rows[keep].rename(columns={"y": "value"})
 
 
 def _placeholder(message: str):

@@ -68,15 +68,17 @@ _NUM = re.compile(r"([A-Z]|\d+)\.(\d+)")
 
 
 def cited(text: str) -> set:
-    """Figure/table numbers a text cites: "Figs. 4.11-4.12" -> {"4.11", "4.12"}; "Table B.1" -> {"B.1"}."""
+    """Figures/tables a text cites, kind and number: "Figs. 4.11-4.12" -> {"fig 4.11", "fig 4.12"};
+    "Table B.1" -> {"table B.1"} (Fig. B.1 and Table B.1 are different things)."""
     out = set()
-    for _, body in _FIG.findall(text or ""):
+    for word, body in _FIG.findall(text or ""):
+        kind = "table" if word.lower().startswith("table") else "fig"
         nums = _NUM.findall(body)
-        out |= {f"{c}.{n}" for c, n in nums}
+        out |= {f"{kind} {c}.{n}" for c, n in nums}
         for a, b in re.findall(r"(\S+)\s*[-–]\s*(\S+)", body):
             ma, mb = _NUM.search(a), _NUM.search(b)
             if ma and mb and ma.group(1) == mb.group(1):
-                out |= {f"{ma.group(1)}.{k}" for k in range(int(ma.group(2)), int(mb.group(2)) + 1)}
+                out |= {f"{kind} {ma.group(1)}.{k}" for k in range(int(ma.group(2)), int(mb.group(2)) + 1)}
     return out
 
 
