@@ -30,6 +30,20 @@ def test_no_redundant_constraints(unloaded):
     assert dof["degreeOfFreedom"] == 6 + 5 + 6
 
 
+def test_lateral_moment_balance_of_the_corner_loads(car, unloaded):
+    """Independent of stiffness: the tyre loads' moment about the x axis balances the body weight at its
+    CoG's y (the wheels at y = +-track/2, unsprung masses symmetric). The body rolls a little towards the
+    heavy side, so its CoG is read where it settled."""
+    fv, _ = unloaded
+    st = fv.static_equilibrium()     # again: the DOF count in another test resets the state
+    tf, tr = car.global_.track_front_m / 2, car.global_.track_rear_m / 2
+    moment = tf * (st["fl_load_N"] - st["fr_load_N"]) + tr * (st["rl_load_N"] - st["rr_load_N"])
+    cog = np.array(car.unloaded.body_cog_m)
+    y_now = fv.builder.position(fv.chassis, cog)[1]
+    assert y_now == pytest.approx(cog[1], abs=3e-3)
+    assert moment / G == pytest.approx(car.unloaded.body_mass_kg * y_now, rel=0.02)
+
+
 def test_tyres_carry_the_whole_weight(unloaded):
     fv, st = unloaded
     total = sum(st[f"{c}_load_N"] for c in ("fl", "fr", "rl", "rr"))
@@ -43,10 +57,10 @@ def test_unloaded_car_sits_at_the_kerb_position_with_the_table_a2_axle_loads(car
     cm = car.unloaded.corner_masses_kg
     assert (st["fl_load_N"] + st["fr_load_N"]) / G == pytest.approx(cm["fl"] + cm["fr"], rel=0.02)
     assert (st["rl_load_N"] + st["rr_load_N"]) / G == pytest.approx(cm["rl"] + cm["rr"], rel=0.02)
-    # Table A.2's corners differ left/right while its CoG has y = 0; the symmetric model splits each
-    # axle evenly, which is within 2.3 % of every tabled corner (the rear-left one is the 2.3 %)
+    # the body CoG's lateral offset is the one Table A.2's left/right split implies (moment balance, see
+    # the data file); how the roll moment splits front/rear is the model's: every corner within 2 %
     for c in ("fl", "fr", "rl", "rr"):
-        assert st[f"{c}_load_N"] / G == pytest.approx(cm[c], rel=0.025)
+        assert st[f"{c}_load_N"] / G == pytest.approx(cm[c], rel=0.02), c
         assert abs(st[f"{c}_wheel_centre_dz_m"]) < 1e-3
 
 
@@ -56,10 +70,11 @@ def test_loaded_car_settles_to_the_table_a4_loads(car):
     cm = car.loaded.corner_masses_kg
     assert (st["fl_load_N"] + st["fr_load_N"]) / G == pytest.approx(cm["fl"] + cm["fr"], rel=0.01)
     assert (st["rl_load_N"] + st["rr_load_N"]) / G == pytest.approx(cm["rl"] + cm["rr"], rel=0.01)
-    # Table A.4's front corners differ by 3.5 % with a CoG at y = 0: a symmetric car is within 2.5 %
+    # Table A.4's CoG offset implied as for Table A.2 (data file): every corner within 2 %
     for c, m in cm.items():
-        assert st[f"{c}_load_N"] / G == pytest.approx(m, rel=0.025), c
-    assert st["rear_body_dz_m"] < st["front_body_dz_m"] < 0.0      # the load sits over the rear axle
+        assert st[f"{c}_load_N"] / G == pytest.approx(m, rel=0.02), c
+    # Table A.4 adds 1 kg to the front axle and 294 kg to the rear one: the rear sinks, the front stays
+    assert st["rear_body_dz_m"] < -0.01 and abs(st["front_body_dz_m"]) < 0.002
 
 
 def test_eigenfrequencies_match_ride_and_wheel_hop_estimates(car):

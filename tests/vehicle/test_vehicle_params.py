@@ -1,4 +1,5 @@
 """Vehicle data (Appendix A): the shipped set loads and is self-consistent; bad files give one-line errors."""
+import dataclasses
 import math
 
 import numpy as np
@@ -56,7 +57,7 @@ def test_right_side_is_the_mirror_image(car):
 
 
 def test_link_mounts_and_steering(car):
-    c = car.rear.leading_link_mount.compliance_matrix()
+    c = load_vehicle(tuned=False).rear.leading_link_mount.compliance_matrix()      # Table A.7
     assert c[1, 1] == pytest.approx(1 / 1.1e6) and c[0, 0] == 0 and c[2, 2] == 0
     s = car.steering
     assert s.steering_wheel_mass_at_rack_kg == pytest.approx(0.0344 / 0.0068 ** 2)
@@ -105,7 +106,35 @@ def test_tuned_values_are_marked_and_only_applied_when_asked():
     t = tuned.front.tuned
     assert tuned.front.springs.arb_rate_N_per_m == t.arb_rate_N_per_m
     assert tuple(tuned.front.hardpoints.left("lca_front")) == t.hardpoints.coords[t.hardpoints.names.index("lca_front")]
-    assert all(r.startswith("tab3_1_") or "section 3.2" in r for r in t.targets)
+    assert all(r.startswith(("tab3_1_", "fig3_6_")) or "section 3.2" in r for r in t.targets)
+    r = tuned.rear.tuned
+    assert all(x.startswith("tab3_2_") or "section 3.2" in x for x in r.targets)
+    assert sum(x.startswith("tab3_2_") for x in r.targets) == 7
+    assert tuned.rear.springs.spring_rate_N_per_m == r.spring_rate_N_per_m != tabled.rear.springs.spring_rate_N_per_m
+    assert tuned.rear.leading_link_mount.stiffness_N_per_m == r.leading_link_stiffness_N_per_m
     assert "# TUNED" in GOOD
     # what the tuning does not name keeps its tabled value
     assert tuple(tuned.front.hardpoints.left("strut_top")) == tuple(tabled.front.hardpoints.left("strut_top"))
+
+
+@pytest.mark.parametrize("axle", ["front", "rear"])
+def test_tuned_values_are_a_point_of_the_tuning_space(axle):
+    """The data file's tuned values lie inside the documented bounds of the free set and are reached from
+    the tabled values by it: nothing outside nu_exudyn.vehicle.tuning.FREE was changed."""
+    from nu_exudyn.vehicle.tuning import FREE, HARDPOINT_BOUND_M, RATE_BOUND, apply, u_of
+    tabled, tuned = load_vehicle(tuned=False), load_vehicle()
+    u = u_of(tabled, tuned, axle)
+    for f, x in zip(FREE[axle], u):
+        bound = math.log(RATE_BOUND[axle]) if f.kind == "rate" else HARDPOINT_BOUND_M[axle]
+        assert abs(x) <= bound + 1e-9, f.name
+    back = apply(tabled, FREE[axle], u, axle)
+    parts = [axle] + (["steering"] if axle == "front" else [])
+    for part in parts:
+        a, b = _numbers(dataclasses.astuple(getattr(back, part))), _numbers(dataclasses.astuple(getattr(tuned, part)))
+        assert np.allclose(a, b, rtol=1e-12, atol=1e-12), part
+
+
+def _numbers(tree):
+    if isinstance(tree, (tuple, list)):
+        return [x for t in tree for x in _numbers(t)]
+    return [float(tree)] if isinstance(tree, (int, float)) else []

@@ -31,6 +31,8 @@ from ..vehicle.strut import LEFT, RIGHT
 G = 9.81
 AXLES = {"front": McPhersonAxle, "rear": MultilinkAxle}
 TESTS = ("bounce", "roll", "lateral", "longitudinal", "turning")
+#: the lateral compliance steer each axle reports, in the direction the thesis wants (p. 27)
+LATERAL_TOE = {"front": "toe-out per lateral force", "rear": "toe-in per lateral force"}
 
 
 def static_settings() -> exu.SimulationSettings:
@@ -93,9 +95,10 @@ class KCRig:
         return exu.solver.ComputeSystemDegreeOfFreedom(self.mbs, simulationSettings=self.ss)
 
     # ---- solving ----
-    def solve(self, force=None, moment=None) -> dict:
+    def solve(self, force=None, moment=None, from_last=False) -> dict:
         """Static equilibrium under extra pad forces {side: (Fx, Fy, Fz)} [N] and moments {side: Mz} [N m]
-        on top of the static load; returns the measures per side (see :meth:`measure`)."""
+        on top of the static load; returns the measures per side (see :meth:`measure`). ``from_last``:
+        start from the previous solution instead of the design state (large steps, walked out)."""
         force = force or {}
         moment = moment or {}
         for s in (LEFT, RIGHT):
@@ -103,7 +106,7 @@ class KCRig:
             self.mbs.SetLoadParameter(self.pad[s], "loadVector", [fx, fy, self.static_load_N + fz])
             self.mbs.SetLoadParameter(self.moment[s], "loadVector", [0.0, 0.0, moment.get(s, 0.0)])
         try:
-            ok = self.mbs.SolveStatic(self.ss)
+            ok = self.mbs.SolveStatic(self.ss, updateInitialValues=from_last)
         except exu.SolverError:
             ok = False
         if not ok:
@@ -189,8 +192,8 @@ class KCRig:
         inward = mean(p, m, "y_m", (-1, 1))           # inward wheel-centre motion per 2F
         rows.append(("lateral", "lateral stiffness", 2 * F / inward / 1e6, "kN/mm"))
         # wanted (p. 27): toe-out at the front, toe-in at the rear, for an inward force
-        sign, name = (-1, "toe-out") if self.axle_name == "front" else (1, "toe-in")
-        rows.append(("lateral", f"{name} per lateral force",
+        sign = -1 if self.axle_name == "front" else 1
+        rows.append(("lateral", LATERAL_TOE[self.axle_name],
                      sign * math.degrees(mean(p, m, "toe_in_rad")) / (2 * F / 1e3), "deg/kN"))
         F = loads.longitudinal_N
         p, m = run("longitudinal", F)
@@ -214,6 +217,73 @@ class KCRig:
         return out
 
 
+# ---- Ackermann (Fig. 3.6) ------------------------------------------------------------------------
+
+#: rack travels [m] of the Ackermann curve (steering to the left: the left wheel is the inner one)
+ACKERMANN_RACK_M = (0.01, 0.02, 0.03, 0.04, 0.05, 0.06)
+
+
+def ideal_inner_angle(outer_rad, wheelbase_m, track_m):
+    """Inner-wheel angle of complete Ackermann steering for a given outer-wheel angle [rad]: both wheels'
+    normals meet on the rear-axle line, cot(outer) - cot(inner) = track / wheelbase (section 3.2: the
+    line from the rear-axle centre to the front contact points)."""
+    return math.atan(wheelbase_m / (wheelbase_m / math.tan(outer_rad) - track_m))
+
+
+def ackermann_share(outer_rad, inner_rad, wheelbase_m, track_m) -> float:
+    """Share of Ackermann [-]: the inner wheel's excess over the outer one, as a fraction of the excess
+    complete Ackermann would give (0 parallel steering, 1 complete Ackermann)."""
+    ideal = ideal_inner_angle(outer_rad, wheelbase_m, track_m)
+    return (inner_rad - outer_rad) / (ideal - outer_rad)
+
+
+def ackermann_curve(vehicle=None, rack_m=ACKERMANN_RACK_M):
+    """The front axle on the K&C rig (static pad loads), steered to the left through the steering wheel:
+    per rack travel the steering-wheel angle, both wheels' steer angles, the ideal inner angle and the
+    share. Columns: rack_travel_mm, steering_wheel_deg, outer_deg, inner_deg, ideal_inner_deg,
+    ackermann_share, steering_ratio."""
+    import pandas as pd
+    rig = KCRig(vehicle, axle="front")
+    car, rack = rig.vehicle, rig.axle.rack
+    L, track = car.global_.wheelbase_m, car.global_.track_front_m
+    rows = []
+    for r in rack_m:
+        rack.hold_at(r / rack.pinion_radius_m)
+        m = rig.solve(from_last=True)                  # walked out from the previous rack travel
+        # from the design state: the static load already toes the wheels a little (K&C curves exclude
+        # static settings, Fig. 3.9), and that offset is of the order of the Ackermann excess
+        inner = m[LEFT]["steer_rad"] - rig.design[LEFT]["steer_rad"]
+        outer = m[RIGHT]["steer_rad"] - rig.design[RIGHT]["steer_rad"]
+        sw = rack.steering_wheel_angle_rad()
+        rows.append({"rack_travel_mm": 1e3 * rack.rack_travel_m(rig.builder), "steering_wheel_deg": math.degrees(sw),
+                     "outer_deg": math.degrees(outer), "inner_deg": math.degrees(inner),
+                     "ideal_inner_deg": math.degrees(ideal_inner_angle(outer, L, track)),
+                     "ackermann_share": ackermann_share(outer, inner, L, track),
+                     "steering_ratio": sw / (0.5 * (inner + outer))})
+    return pd.DataFrame(rows)
+
+
+def curve_share(curve) -> float:
+    """One share for the whole curve [-]: the least-squares ratio of the inner wheel's excess over the
+    outer one to the excess complete Ackermann would give (the large angles, where it matters, weigh most)."""
+    a = np.radians(curve["inner_deg"] - curve["outer_deg"])
+    b = np.radians(curve["ideal_inner_deg"] - curve["outer_deg"])
+    return float((a * b).sum() / (b * b).sum())
+
+
+def _ackermann_rows(vehicle):
+    c = ackermann_curve(vehicle)
+    rows = []
+    for _, p in c.iterrows():
+        at = f"at rack {p['rack_travel_mm']:.0f} mm"
+        rows += [("ackermann", f"outer wheel steer angle {at}", p["outer_deg"], "deg"),
+                 ("ackermann", f"inner wheel steer angle {at}", p["inner_deg"], "deg"),
+                 ("ackermann", f"ideal inner wheel steer angle {at}", p["ideal_inner_deg"], "deg")]
+    rows.append(("ackermann", "Ackermann share", 100.0 * curve_share(c), "%"))
+    rows.append(("ackermann", "overall steering ratio", c["steering_ratio"].iloc[0], "-"))
+    return rows
+
+
 # ---- the kc-front / kc-rear study -----------------------------------------------------------------
 
 #: Table 3.1 / 3.2 rows of vehicle/thesis_reference.csv, by (axle, quantity)
@@ -222,9 +292,38 @@ REFERENCE_IDS = {
     "lateral stiffness": "lateral_stiffness", "toe-out per lateral force": "toe_lateral",
     "toe-in per lateral force": "toe_lateral", "longitudinal stiffness": "longitudinal_stiffness",
     "toe-in per braking force": "toe_longitudinal", "steering compliance under Mz": "steering_stiffness"}
+#: rows answered by the vehicle data rather than a thesis result: quantity -> (value of the data, source)
+DATA_TARGETS = {"overall steering ratio": (lambda car: car.global_.steer_ratio, "p. 72, Table A.2 (steer ratio)")}
 TABLE = {"front": "tab3_1", "rear": "tab3_2"}
+#: front-axle quantities answering reference rows outside Table 3.1
+FRONT_REFERENCE = {"Ackermann share": "fig3_6_ackermann_share"}
 COLUMNS = ["test", "quantity", "value", "unit", "target", "target_source"]
 CURVE_STEPS = {"bounce": 1500.0, "roll": 1000.0, "lateral": 2000.0, "longitudinal": 2000.0, "turning": 1000.0}
+
+
+def kc_quantities(vehicle, axle) -> dict:
+    """quantity -> value: the rig's Table 3.1/3.2 rates and kinematic gradients, and for the front axle
+    the Ackermann share [%] (what the tuning works on)."""
+    out = {q: v for _, q, v, _ in KCRig(vehicle, axle=axle).rates()}
+    if axle == "front":
+        out["Ackermann share"] = 100.0 * curve_share(ackermann_curve(vehicle))
+    return out
+
+
+def reference_id(axle, quantity):
+    """The vehicle/thesis_reference.csv row a K&C quantity of ``axle`` answers, or None."""
+    if quantity in FRONT_REFERENCE:
+        return FRONT_REFERENCE[quantity] if axle == "front" else None
+    return f"{TABLE[axle]}_{REFERENCE_IDS[quantity]}" if quantity in REFERENCE_IDS else None
+
+
+def tuning_targets(axle) -> dict:
+    """quantity -> thesis value of every reference row the axle's K&C answers."""
+    ref = _reference()
+    quantities = [q for q in REFERENCE_IDS if q not in LATERAL_TOE.values() or q == LATERAL_TOE[axle]]
+    quantities += list(FRONT_REFERENCE) if axle == "front" else []
+    return {q: float(ref.loc[reference_id(axle, q), "value"]) for q in quantities
+            if reference_id(axle, q) in ref.index}
 
 
 def _reference():
@@ -239,19 +338,24 @@ MODE_REFERENCE = {"body bounce": "ch5_bounce_freq", "body pitch": None, "body ro
 
 
 def run_kc(axle="front", quick=False, vehicle=None):
-    """The Table 3.1 (front) / 3.2 (rear) quantities beside the thesis's values, one row per entry, and
-    the full car's body and this axle's wheel-hop eigenfrequencies (``quick`` changes nothing: the
-    whole study takes a few seconds)."""
+    """The Table 3.1 (front) / 3.2 (rear) quantities beside the thesis's values, one row per entry, the
+    kinematic gradients of the bounce test, for the front the Ackermann curve (test ``ackermann``: both
+    wheels' and the ideal inner steer angle per rack travel), the Ackermann share (Fig. 3.6) and the
+    overall steering ratio (Table A.2), and the full car's body and this axle's wheel-hop
+    eigenfrequencies (``quick`` changes nothing: the whole study takes a few seconds)."""
     import pandas as pd
     from ..vehicle.assembly import FullVehicle
     from ..vehicle.eigen import modes
     rig = KCRig(vehicle, axle=axle)
     ref = _reference()
     rows = []
-    for test, quantity, value, unit in rig.rates():
-        rid = f"{TABLE[axle]}_{REFERENCE_IDS.get(quantity, '')}"
-        if quantity in REFERENCE_IDS and rid in ref.index:
+    produced = rig.rates() + (_ackermann_rows(rig.vehicle) if axle == "front" else [])
+    for test, quantity, value, unit in produced:
+        rid = reference_id(axle, quantity)
+        if rid in ref.index:
             target, source = float(ref.loc[rid, "value"]), str(ref.loc[rid, "source"])
+        elif quantity in DATA_TARGETS:
+            target, source = float(DATA_TARGETS[quantity][0](rig.vehicle)), DATA_TARGETS[quantity][1]
         else:
             target, source = float("nan"), ""
         rows.append((test, quantity, float(value), unit, target, source))

@@ -1,0 +1,61 @@
+"""Ackermann share of the front geometry (Fig. 3.6), computed from the K&C rig, against independent checks."""
+import math
+
+import numpy as np
+import pytest
+
+from nu_exudyn.params.vehicle import load_vehicle
+from nu_exudyn.rigs.kc import ackermann_curve, ackermann_share, ideal_inner_angle
+
+
+def test_ideal_inner_angle_from_the_turn_centre():
+    """Independent construction: the outer (right) wheel's normal meets the rear-axle line at the turn
+    centre; the inner wheel's normal must pass through it too."""
+    L, t = 2.83, 1.516
+    for outer_deg in (1.0, 10.0, 30.0):
+        outer = math.radians(outer_deg)
+        y_centre = -t / 2 + L / math.tan(outer)          # on the line x = -L, y left
+        inner = math.atan2(L, y_centre - t / 2)
+        assert ideal_inner_angle(outer, L, t) == pytest.approx(inner, rel=1e-12)
+        # limit cases of the share: parallel steering 0, complete Ackermann 1
+        assert ackermann_share(outer, outer, L, t) == pytest.approx(0.0, abs=1e-12)
+        assert ackermann_share(outer, inner, L, t) == pytest.approx(1.0, rel=1e-12)
+    # a zero track needs no difference
+    assert ideal_inner_angle(0.3, L, 0.0) == pytest.approx(0.3, rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def car():
+    return load_vehicle()
+
+
+@pytest.fixture(scope="module")
+def curve(car):
+    return ackermann_curve(car, rack_m=(0.002, 0.02, 0.04, 0.06))
+
+
+def test_small_angle_steering_ratio_from_the_linkage(car, curve):
+    """Linear kinematics, independent of the rig: the hub turns about the steering axis (ball joint ->
+    strut top); a tie rod of constant length turns it by omega = u . rack / (u . (k x r)) per rack
+    travel (u the tie-rod direction, r the arm from the axis to the tie-rod outer point); the road-wheel
+    angle is omega k_z. Left wheel, rack moving +y."""
+    hp = car.front.hardpoints
+    bj, top = hp.left("ball_joint"), hp.left("strut_top")
+    k = (top - bj) / np.linalg.norm(top - bj)
+    outer, inner = hp.left("tierod_outer"), hp.left("tierod_inner")
+    u = (outer - inner) / np.linalg.norm(outer - inner)
+    omega_per_m = u[1] / (u @ np.cross(k, outer - bj))
+    ratio = 1.0 / (car.steering.pinion_radius_m * omega_per_m * k[2])
+    first = curve.iloc[0]
+    left_ratio = math.radians(first["steering_wheel_deg"]) / math.radians(first["inner_deg"])
+    assert left_ratio == pytest.approx(ratio, rel=0.02)
+
+
+def test_ackermann_excess_grows_with_the_steer_angle(curve):
+    big = curve.iloc[1:]
+    assert (big["inner_deg"] > big["outer_deg"]).all()
+    assert (np.diff(big["inner_deg"] - big["outer_deg"]) > 0).all()
+    assert ((big["ackermann_share"] > 0.0) & (big["ackermann_share"] < 1.0)).all()
+    # the rack travel is what the held steering wheel gives through the gear (no rack force at the
+    # symmetric static pad loads)
+    assert np.allclose(curve["rack_travel_mm"], [2.0, 20.0, 40.0, 60.0], rtol=2e-3)
