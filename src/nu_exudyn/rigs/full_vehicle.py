@@ -22,7 +22,7 @@ from ..analysis.periodic import revolutions, peak_to_peak, harmonics, periodicit
 SETTLE_S = 4.0
 MIN_WINDOW_S = 2.0
 N_REV = 2
-PERIODIC_TOL = 0.02
+PERIODIC_TOL = 0.03         # the car pulls and yaws slowly (lateral CoG offset): 3 % between half-windows
 FORCE_FLOOR_N = 1.0
 ORDERS = (1, 2, 3, 4)
 #: channel of the RollingCar Result -> column stem and unit of the study
