@@ -49,6 +49,11 @@ def _chapter5_point(tyre, point):
         if tyre_model != "single_point":
             raise ValueError(f"the full vehicle carries the single-point tyre only, not {tyre_model!r}")
         out = straight_run(tyre.name, nonuni, speed_kmh)
+        if out["periodicity_error"] > 0.5:
+            # at walking speed the staggered longitudinal tyre loop is barely damped (|V|/sigma ~ 4/s)
+            # and the run does not settle: its amplitudes are not a steady state
+            out.update(status="failed", error=f"not periodic: the two half-windows differ by "
+                                              f"{100 * out['periodicity_error']:.0f} % of peak-to-peak")
     else:
         out = steady_state(rig)
     out["Fx_amp_N"] = out["Fx_pp_N"] / 2
