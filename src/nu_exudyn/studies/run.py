@@ -208,7 +208,9 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
         out.update(conclusions_summary(df))
     if study.kind == "ch5_accelerations":
         from .accelerations import accelerations_summary
+        from ..rigs.full_vehicle import full_vehicle_resonances
         out.update(accelerations_summary(df))
+        out.update(full_vehicle_resonances(params.name))    # the figure's dotted resonance speeds
     if study.kind == "manoeuvre":
         from .manoeuvres import manoeuvre_summary
         out.update(manoeuvre_summary(study, df))
