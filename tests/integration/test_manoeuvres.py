@@ -14,6 +14,7 @@ from nu_exudyn.driver.manoeuvres import load_manoeuvre
 from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.studies import manoeuvre_tests as mt
 from nu_exudyn.studies.manoeuvres import loaded_vs_unloaded, tidy
+from thesis_eqs import linkage_steering_ratio
 
 CAR = load_vehicle()
 G = CAR.global_
@@ -39,16 +40,7 @@ def low_ay_intercept():
 
 
 def _linkage_ratio():
-    """Small-angle steering ratio of the front linkage (hardpoints, pinion radius), written out here:
-    the hub turns about the steering axis (ball joint -> strut top), the tie rod of constant length
-    turns it by omega = u_y / (u . (k x r)) per metre of rack; road-wheel angle omega k_z."""
-    hp = CAR.front.hardpoints
-    bj, top = hp.left("ball_joint"), hp.left("strut_top")
-    k = (top - bj) / np.linalg.norm(top - bj)
-    outer, inner = hp.left("tierod_outer"), hp.left("tierod_inner")
-    u = (outer - inner) / np.linalg.norm(outer - inner)
-    omega_per_m = u[1] / (u @ np.cross(k, outer - bj))
-    return 1.0 / (CAR.steering.pinion_radius_m * omega_per_m * k[2])
+    return linkage_steering_ratio(CAR)
 
 
 @pytest.mark.slow

@@ -3,6 +3,7 @@ import math
 
 import numpy as np
 import pytest
+from thesis_eqs import linkage_steering_ratio
 
 from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.rigs.kc import ackermann_curve, ackermann_share, ideal_inner_angle
@@ -35,17 +36,8 @@ def curve(car):
 
 
 def test_small_angle_steering_ratio_from_the_linkage(car, curve):
-    """Linear kinematics, independent of the rig: the hub turns about the steering axis (ball joint ->
-    strut top); a tie rod of constant length turns it by omega = u . rack / (u . (k x r)) per rack
-    travel (u the tie-rod direction, r the arm from the axis to the tie-rod outer point); the road-wheel
-    angle is omega k_z. Left wheel, rack moving +y."""
-    hp = car.front.hardpoints
-    bj, top = hp.left("ball_joint"), hp.left("strut_top")
-    k = (top - bj) / np.linalg.norm(top - bj)
-    outer, inner = hp.left("tierod_outer"), hp.left("tierod_inner")
-    u = (outer - inner) / np.linalg.norm(outer - inner)
-    omega_per_m = u[1] / (u @ np.cross(k, outer - bj))
-    ratio = 1.0 / (car.steering.pinion_radius_m * omega_per_m * k[2])
+    """Linear kinematics written out from the hardpoints (tests/thesis_eqs.py), independent of the rig."""
+    ratio = linkage_steering_ratio(car)
     first = curve.iloc[0]
     left_ratio = math.radians(first["steering_wheel_deg"]) / math.radians(first["inner_deg"])
     assert left_ratio == pytest.approx(ratio, rel=0.02)
