@@ -36,25 +36,15 @@ def _chapter5_point(tyre, point):
     model, tyre_model, name, phase, speed_kmh = point
     nonuni = named_nonuniformity(name, tyre, phase)
     V = speed_kmh * KMH
-    if model == "fixed_axle":
-        rig = make_rig(ContactLaw(tyre, nonuni), tyre.Iw_nonuniformity_kgm2, V, tyre_model)
-    elif model == "quarter_car":
-        rig = QuarterCarRig(tyre, nonuni, V, tyre_model)
-    elif model == "full_vehicle":
-        rig = None
+    if model == "full_vehicle":
+        out = _full_vehicle_point(tyre, tyre_model, nonuni, speed_kmh)
     else:
-        raise ValueError(f"unknown vehicle model {model!r}")
-    if rig is None:
-        from ..rigs.full_vehicle import straight_run
-        if tyre_model != "single_point":
-            raise ValueError(f"the full vehicle carries the single-point tyre only, not {tyre_model!r}")
-        out = straight_run(tyre.name, nonuni, speed_kmh)
-        if out["periodicity_error"] > 0.5:
-            # at walking speed the staggered longitudinal tyre loop is barely damped (|V|/sigma ~ 4/s)
-            # and the run does not settle: its amplitudes are not a steady state
-            out.update(status="failed", error=f"not periodic: the two half-windows differ by "
-                                              f"{100 * out['periodicity_error']:.0f} % of peak-to-peak")
-    else:
+        if model == "fixed_axle":
+            rig = make_rig(ContactLaw(tyre, nonuni), tyre.Iw_nonuniformity_kgm2, V, tyre_model)
+        elif model == "quarter_car":
+            rig = QuarterCarRig(tyre, nonuni, V, tyre_model)
+        else:
+            raise ValueError(f"unknown vehicle model {model!r}")
         out = steady_state(rig)
     out["Fx_amp_N"] = out["Fx_pp_N"] / 2
     out["Fz_amp_N"] = out["Fz_pp_N"] / 2
@@ -62,6 +52,20 @@ def _chapter5_point(tyre, point):
         out["az_body_amp_mps2"] = out["az_body_pp_mps2"] / 2
     if out["lift_off"]:
         out.update(status="skipped", error=f"tyre lift-off (min contact Fz {out['contact_Fz_min_N']:.0f} N)")
+    return out
+
+
+def _full_vehicle_point(tyre, tyre_model, nonuni, speed_kmh):
+    """Straight running of the full car; a run that does not settle is a failed point."""
+    from ..rigs.full_vehicle import straight_run
+    if tyre_model != "single_point":
+        raise ValueError(f"the full vehicle carries the single-point tyre only, not {tyre_model!r}")
+    out = straight_run(tyre.name, nonuni, speed_kmh)
+    if out["periodicity_error"] > 0.5:
+        # at walking speed the staggered longitudinal tyre loop is barely damped (|V|/sigma ~ 4/s)
+        # and the run does not settle: its amplitudes are not a steady state
+        out.update(status="failed", error=f"not periodic: the two half-windows differ by "
+                                          f"{100 * out['periodicity_error']:.0f} % of peak-to-peak")
     return out
 
 
