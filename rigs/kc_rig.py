@@ -76,6 +76,10 @@ def _tune(car, axle, start=None):
     for n in after.names:
         if (after.left(n) != before.left(n)).any():
             print(f"{n} = [{', '.join(f'{v:.5f}' for v in after.left(n))}]")
+    if axle == "front":
+        from nu_exudyn.rigs.kc import pinion_radius_for_steer_ratio
+        print(f"pinion_radius_m = {pinion_radius_for_steer_ratio(tuned):.7f}   "
+              f"(overall steering ratio {tuned.global_.steer_ratio:g}, Table A.2)")
     return 0
 
 

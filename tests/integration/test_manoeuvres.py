@@ -50,22 +50,37 @@ def test_low_lateral_acceleration_steering_angle_approaches_the_linkage_ackerman
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 7 finding: the front linkage's small-angle ratio is 19.9 "
-                   "(committed hardpoints, pinion radius 0.0068 m/rad; 20.5 with the K&C retune in progress), "
-                   "not Table A.2's 18.3: the low-a_y intercept is 32.2 (34.4) deg against 29.7 deg")
 def test_low_lateral_acceleration_steering_angle_approaches_ackermann(low_ay_intercept):
     """Issue 7 acceptance: the low-a_y limit is L / R x the steering ratio of Table A.2 (18.3), within 5 %."""
     assert low_ay_intercept == pytest.approx(math.degrees(G.steer_ratio * G.wheelbase_m / 100.0), rel=0.05)
 
 
+def _centred(load_state):
+    """The car with its body CoG on the centre line: mirror-symmetric. (The data's lateral CoG offset,
+    implied by the tabled corner weights, loads one side more; under ABS each wheel brakes at its own
+    friction limit, so the real car pulls a little: the study reports its drift.)"""
+    from dataclasses import replace
+    m = getattr(CAR, load_state)
+    return replace(CAR, **{load_state: replace(m, body_cog_m=(m.body_cog_m[0], 0.0, m.body_cog_m[2]))})
+
+
 @pytest.mark.slow
-def test_straight_braking_stops_on_the_line():
-    """From 100 km/h with the steering wheel held straight the car stops within 0.1 m of its line (the
-    direction of travel at the brake onset): a symmetric car under symmetric brakes."""
-    out = mt.point_braking("unloaded", 100.0, mt.Timing(1.5, 6.0))
+@pytest.mark.parametrize("load_state", ["unloaded", "loaded"])
+def test_straight_braking_stops_on_the_line(load_state):
+    """From 100 km/h, full brake with ABS, steering wheel held straight: the symmetric car stops within
+    0.1 m of its line (the direction of travel at the brake onset), and no wheel locks: the ABS holds
+    the slip, so the deceleration stays below the friction limit of the tyres' peak (mu_peak g)."""
+    from nu_exudyn.models.magic_formula import MagicFormulaTyre
+    out = mt.point_braking(load_state, 100.0, mt.Timing(1.5, 6.0), vehicle=_centred(load_state))
     assert _metric(out, "initial_speed") == pytest.approx(100.0, abs=0.5)
     assert abs(_metric(out, "lateral_drift")) < 0.1
     assert _metric(out, "max_lateral_drift") < 0.1
+    slips = [(x, y) for q, x, y, *_ in out["rows"] if q == "front_left_slip_ratio"]
+    speeds = dict((x, y) for q, x, y, *_ in out["rows"] if q == "speed")
+    assert min(y for x, y in slips if speeds.get(x, 0.0) > 3.0) > -0.3          # no lock-up above 11 km/h
+    mf = MagicFormulaTyre.from_file()
+    mu_peak = max(-mf.forces(k / 100.0, 0.0, 0.0, 4000.0)[0] / 4000.0 for k in range(-40, 0))
+    assert 0.7 * mu_peak * 9.81 < _metric(out, "mean_deceleration") < mu_peak * 9.81
 
 
 @pytest.mark.slow

@@ -43,6 +43,13 @@ def test_small_angle_steering_ratio_from_the_linkage(car, curve):
     assert left_ratio == pytest.approx(ratio, rel=0.02)
 
 
+def test_tuned_pinion_gives_the_table_a2_steering_ratio(car, curve):
+    """The tuned pinion radius (vehicle/bmw_e39.toml [front.tuned]) makes the small-angle ratio of the
+    linkage, written out from the hardpoints, Table A.2's 18.3 within 1 %."""
+    assert linkage_steering_ratio(car) == pytest.approx(car.global_.steer_ratio, rel=0.01)
+    assert curve.iloc[0]["steering_ratio"] == pytest.approx(car.global_.steer_ratio, rel=0.01)
+
+
 def test_ackermann_excess_grows_with_the_steer_angle(curve):
     big = curve.iloc[1:]
     assert (big["inner_deg"] > big["outer_deg"]).all()

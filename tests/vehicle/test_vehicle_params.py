@@ -59,8 +59,11 @@ def test_right_side_is_the_mirror_image(car):
 def test_link_mounts_and_steering(car):
     c = load_vehicle(tuned=False).rear.leading_link_mount.compliance_matrix()      # Table A.7
     assert c[1, 1] == pytest.approx(1 / 1.1e6) and c[0, 0] == 0 and c[2, 2] == 0
-    s = car.steering
+    s = load_vehicle(tuned=False).steering                     # Table A.7 inertia and "Sr.ratio"
     assert s.steering_wheel_mass_at_rack_kg == pytest.approx(0.0344 / 0.0068 ** 2)
+    tuned = car.steering                                       # the pinion set for Table A.2's ratio
+    assert tuned.steering_wheel_mass_at_rack_kg == pytest.approx(0.0344 / tuned.pinion_radius_m ** 2)
+    assert tuned.pinion_radius_m != s.pinion_radius_m
 
 
 def _write(tmp_path, text):
@@ -106,7 +109,7 @@ def test_tuned_values_are_marked_and_only_applied_when_asked():
     t = tuned.front.tuned
     assert tuned.front.springs.arb_rate_N_per_m == t.arb_rate_N_per_m
     assert tuple(tuned.front.hardpoints.left("lca_front")) == t.hardpoints.coords[t.hardpoints.names.index("lca_front")]
-    assert all(r.startswith(("tab3_1_", "fig3_6_")) or "section 3.2" in r for r in t.targets)
+    assert all(r.startswith(("tab3_1_", "fig3_6_")) or "section 3.2" in r or "Table A.2" in r for r in t.targets)
     r = tuned.rear.tuned
     assert all(x.startswith("tab3_2_") or "section 3.2" in x for x in r.targets)
     assert sum(x.startswith("tab3_2_") for x in r.targets) == 7
@@ -128,6 +131,12 @@ def test_tuned_values_are_a_point_of_the_tuning_space(axle):
         bound = math.log(RATE_BOUND[axle]) if f.kind == "rate" else HARDPOINT_BOUND_M[axle]
         assert abs(x) <= bound + 1e-9, f.name
     back = apply(tabled, FREE[axle], u, axle)
+    if axle == "front":
+        # the pinion radius is set after the least squares, from the linkage the tuning left
+        # (nu_exudyn.rigs.kc.pinion_radius_for_steer_ratio; its result is tested in test_ackermann.py)
+        assert tuned.steering.pinion_radius_m != tabled.steering.pinion_radius_m
+        back = dataclasses.replace(back, steering=dataclasses.replace(
+            back.steering, pinion_radius_m=tuned.steering.pinion_radius_m))
     parts = [axle] + (["steering"] if axle == "front" else [])
     for part in parts:
         a, b = _numbers(dataclasses.astuple(getattr(back, part))), _numbers(dataclasses.astuple(getattr(tuned, part)))

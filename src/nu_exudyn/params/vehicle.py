@@ -207,6 +207,7 @@ def _tuning_class(axle, names):
         spring_rate_N_per_m: float = _f("pos", optional=True)
         arb_rate_N_per_m: float = _f("nonneg", optional=True)
         steering_compliance_rate_rack_N_per_m: float = _f("pos", optional=True)   # front only
+        pinion_radius_m: float = _f("pos", optional=True)                         # front only
         rear_link_stiffness_N_per_m: tuple = _f("rates", optional=True)           # rear only
         leading_link_stiffness_N_per_m: tuple = _f("rates", optional=True)        # rear only
         hardpoints: Hardpoints = _f("points", names=names, key="hardpoints_m", partial=True, optional=True)
@@ -345,9 +346,11 @@ def _tuned(sus):
 
 
 def _tuned_steering(steering, t):
-    if t is None or t.steering_compliance_rate_rack_N_per_m is None:
+    if t is None:
         return steering
-    return replace(steering, compliance_rate_rack_N_per_m=t.steering_compliance_rate_rack_N_per_m)
+    changes = {"compliance_rate_rack_N_per_m": t.steering_compliance_rate_rack_N_per_m,
+               "pinion_radius_m": t.pinion_radius_m}
+    return replace(steering, **{k: v for k, v in changes.items() if v is not None})
 
 
 def _check_keys(path, prefix, table, expected, optional=()):

@@ -263,6 +263,16 @@ def ackermann_curve(vehicle=None, rack_m=ACKERMANN_RACK_M):
     return pd.DataFrame(rows)
 
 
+def pinion_radius_for_steer_ratio(vehicle, ratio=None, rack_m=0.002) -> float:
+    """The pinion radius [m/rad] that gives the front axle the overall steering ratio ``ratio`` (default:
+    the vehicle's Table A.2 value) at small steer angles. The road-wheel angle depends on the rack
+    travel only, and the rack travel is the pinion radius times the steering-wheel angle, so the ratio
+    is inversely proportional to the radius: one rig measurement at ``rack_m`` of travel fixes it."""
+    ratio = vehicle.global_.steer_ratio if ratio is None else float(ratio)
+    measured = float(ackermann_curve(vehicle, rack_m=(rack_m,))["steering_ratio"].iloc[0])
+    return vehicle.steering.pinion_radius_m * measured / ratio
+
+
 def curve_share(curve) -> float:
     """One share for the whole curve [-]: the least-squares ratio of the inner wheel's excess over the
     outer one to the excess complete Ackermann would give (the large angles, where it matters, weigh most)."""

@@ -34,18 +34,22 @@ DRIVER_UNDERSTEER_RAD_PER_MPS2 = 0.009
 #: unloaded car steady to 0.5 deg (measured at 2 m/s^2)
 DRIVER_PREVIEW_S = 1.2
 #: ASSUMED random-steer peak [deg]: the manoeuvre file's 35 deg (sized on the bicycle reference) takes
-#: the car to 4.9 m/s^2 at its 1.4 Hz resonance, above the thesis's 4 m/s^2 linear bound (p. 36)
-RANDOM_STEER_PEAK_DEG = 25.0
+#: the car to 4.9 m/s^2 at its 1.4 Hz resonance, above the thesis's 4 m/s^2 linear bound (p. 36); 25 deg
+#: held it with the steering ratio 20.45, 22 deg is the same road-wheel angle at Table A.2's 18.3
+RANDOM_STEER_PEAK_DEG = 22.0
 DRIVER_OFFSET_INTEGRAL_GAIN = 0.002
 DRIVER_LAG_S = 0.2
-#: ASSUMED total brake torque of the straight stop [N m]: the model has no ABS and with the 0.75 front
-#: share of Table A.2 the front wheels lock above ~8.5 m/s^2; the thesis tuned its brake input to the
-#: measurement without giving it (p. 80)
-STRAIGHT_BRAKE_TORQUE_NM = 4000.0
+#: ASSUMED entry of an ISO 4138 step: the car starts straight at the entry speed and the driver turns
+#: onto the circle at a_y <= 3 m/s^2; the cruise control then raises a_y at 1 m/s^2 per second to the
+#: step's. Entering at the step's speed directly (a step of curvature) made the driver overshoot past
+#: the tyres' limit at 7 m/s^2 (the car spun); ISO 4138 allows any way of reaching the steady state
+ENTRY_AY_MPS2 = 3.0
+ENTRY_AY_RATE_MPS3 = 1.0
 #: ASSUMED J-turn steering-wheel step [deg]: ISO 7401 asks for a steady a_y of 4 m/s^2 at 100 km/h; the
 #: manoeuvre file's 15 deg was sized on the bicycle reference, the car (steering compliance, rear roll
-#: steer) gives ~0.068 (m/s^2)/deg there, so ~60 deg (the study reports the a_y reached)
-J_TURN_STEER_DEG = 60.0
+#: steer) gave ~0.068 (m/s^2)/deg there with the steering ratio 20.45, so ~60 deg; 54 deg is the same
+#: road-wheel angle at Table A.2's 18.3 (the study reports the a_y reached)
+J_TURN_STEER_DEG = 54.0
 
 
 @dataclass(frozen=True)
@@ -56,7 +60,11 @@ class Timing:
 
 
 def _car(load_state, **kw):
+    """The handling car: four uniform Magic Formula tyres. (The rolling car's default front-left tyre
+    has the thesis's in-plane contact law, whose longitudinal force is linear in the slip: right for
+    the vibration studies, but it never saturates, so a full stop would brake that wheel harder.)"""
     from ..vehicle.rolling_car import RollingCar
+    kw.setdefault("nonuniform_longitudinal", "magic_formula")
     return RollingCar(case=load_state, **kw)
 
 
@@ -90,13 +98,31 @@ def _window_mean(res, key, t_from):
 
 # --- ISO 4138 --------------------------------------------------------------------------------------
 
+def _entry_profile(V_mps, R_m, ay_entry=ENTRY_AY_MPS2, rate=ENTRY_AY_RATE_MPS3):
+    """Set speed over time for one step: enter the circle at ``ay_entry`` at most, then raise a_y at
+    ``rate`` to the step's V^2/R. Returns (profile(t), ramp duration [s])."""
+    V0 = min(V_mps, math.sqrt(ay_entry * R_m))
+    ramp = (V_mps ** 2 - V0 ** 2) / R_m / rate
+
+    def profile(t):
+        if t >= ramp:
+            return V_mps
+        return math.sqrt(V0 ** 2 + rate * R_m * t)
+    return profile, ramp
+
+
 def point_steady_circular(load_state, ay_mps2, timing: Timing):
-    """One lateral-acceleration step on R = 100 m: the last ``steady_window_s`` averaged."""
+    """One lateral-acceleration step on R = 100 m: the car enters the circle at no more than
+    ``ENTRY_AY_MPS2``, the cruise control raises the speed to the step's, then the last
+    ``steady_window_s`` of ``timing`` (counted from the end of the ramp) are averaged."""
     man = load_manoeuvre("iso4138-steady-circular")
     R = man.condition("radius_m")
     V = math.sqrt(ay_mps2 * R)
+    profile, ramp = _entry_profile(V, R)
+    timing = Timing(timing.settle_s + ramp, timing.duration_s + ramp)
     car = _car(load_state)
-    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, follower=_driver(car, man))
+    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, follower=_driver(car, man),
+                 speed_profile=profile)
     t_from = timing.duration_s - min(man.condition("steady_window_s"), timing.duration_s - timing.settle_s)
     m = {k: _window_mean(res, k, t_from) for k in ("ay_body_mps2", "delta_sw_rad", "beta_rad", "roll_rad",
                                                      "yaw_rate_radps", "v_body_mps")}
@@ -252,13 +278,19 @@ def point_steering_step(load_state, compliance, timing: Timing):
 
 # --- straight braking ----------------------------------------------------------------------------
 
-def point_braking(load_state, speed_kmh, timing: Timing):
+def point_braking(load_state, speed_kmh, timing: Timing, vehicle=None):
+    """A full stop (the manoeuvre file's brake demand) with the idealised ABS of
+    :mod:`nu_exudyn.vehicle.anti_lock` holding each wheel at its tyre's peak-force slip. ``vehicle``:
+    VehicleParams other than the data file's (tests)."""
+    from ..vehicle.anti_lock import slip_control_for
     man = load_manoeuvre("braking-straight")
-    brake = Step(STRAIGHT_BRAKE_TORQUE_NM, t_start_s=timing.settle_s, ramp_time_s=man.inputs.brake_torque_Nm.ramp_time_s)
-    man = man.with_inputs(brake_torque_Nm=brake)
-    car = _car(load_state)
+    demand = man.inputs.brake_torque_Nm
+    man = man.with_inputs(brake_torque_Nm=Step(demand.amplitude, t_start_s=timing.settle_s,
+                                               ramp_time_s=demand.ramp_time_s))
+    car = _car(load_state, vehicle=vehicle)
     V = speed_kmh / 3.6 if speed_kmh else man.speed_mps
-    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, event_s=timing.settle_s)
+    anti_lock = slip_control_for(car)
+    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, event_s=timing.settle_s, anti_lock=anti_lock)
     t = res["time"]
     # "the line": the direction of travel at the brake onset (the straight run's start transient
     # leaves the car yawed by ~1e-3 rad, 5 cm over a 50 m stop)
@@ -271,7 +303,8 @@ def point_braking(load_state, speed_kmh, timing: Timing):
         ("v_body_mps", "speed", "m/s", 1.0), ("ax_mps2", "longitudinal_acceleration", "m/s^2", 1.0),
         ("yaw_rate_radps", "yaw_rate", "deg/s", DEG),
         ("pitch_rad", "pitch_angle", "deg", DEG), ("fl_kappa", "front_left_slip_ratio", "-", 1.0),
-        ("rl_kappa", "rear_left_slip_ratio", "-", 1.0)))
+        ("rl_kappa", "rear_left_slip_ratio", "-", 1.0), ("fl_Fx_N", "front_left_Fx", "N", 1.0),
+        ("rl_Fx_N", "rear_left_Fx", "N", 1.0)))
     keep = t >= tb - 0.2
     _series(rows, "lateral_position", t[keep] - (tb - 0.2), y_line[keep], "m", "time", "s", 2)
     metrics = [("initial_speed", m["initial_speed_mps"] * 3.6, "km/h"), ("stopping_distance", m["stopping_distance_m"], "m"),
@@ -279,7 +312,9 @@ def point_braking(load_state, speed_kmh, timing: Timing):
                ("mean_deceleration_over_distance", m["mean_deceleration_over_distance_mps2"], "m/s^2"),
                ("mfdd", m["mfdd_mps2"], "m/s^2"), ("lateral_drift", m["lateral_drift_m"], "m"),
                ("max_lateral_drift", m["max_lateral_drift_m"], "m"),
-               ("brake_torque_total", STRAIGHT_BRAKE_TORQUE_NM, "N m")]
+               ("brake_torque_demand", demand.amplitude, "N m"),
+               ("abs_target_slip_front", anti_lock.target["fl"], "-"),
+               ("abs_target_slip_rear", anti_lock.target["rl"], "-")]
     return {"rows": rows, "metrics": metrics}
 
 

@@ -24,15 +24,19 @@ from ..models.bicycle import bicycle_from_vehicle
 
 class _SwitchedDrive:
     """Cruise control until ``event_s``, then the open-loop torque signal (controller protocol
-    ``step(dt, v) -> torque``; the time is counted here, one call per step)."""
+    ``step(dt, v) -> torque``; the time is counted here, one call per step). ``speed_profile(t)``: the
+    cruise control's set speed [m/s] over time (None: the constant set speed)."""
 
-    def __init__(self, cruise, signal, event_s):
+    def __init__(self, cruise, signal, event_s, speed_profile=None):
         self.cruise, self.signal, self.event_s = cruise, signal, event_s
+        self.speed_profile = speed_profile
         self.t = 0.0
 
     def step(self, dt, v_mps):
         self.t += dt
         if self.cruise is not None and (self.event_s is None or self.t < self.event_s):
+            if self.speed_profile is not None:
+                self.cruise.setpoint_mps = float(self.speed_profile(self.t))
             return self.cruise.step(dt, v_mps)
         return float(self.signal(self.t))
 
@@ -72,7 +76,8 @@ def path_follower(car, man) -> PathFollower:
 
 
 def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, path=None,
-          event_s=None, chassis_load=None, follower=None, max_steer_rate_radps=5.0, steer_lag_s=0.0):
+          event_s=None, chassis_load=None, follower=None, max_steer_rate_radps=5.0, steer_lag_s=0.0,
+          anti_lock=None, speed_profile=None):
     """Run ``man`` on ``car`` (a :class:`~nu_exudyn.vehicle.rolling_car.RollingCar`) and return the
     Result. ``speed_mps``, ``t_end_s``, ``event_s`` override the manoeuvre's; ``path`` a placed path
     (default: the manoeuvre's, through the start pose); ``chassis_load(t, state)`` a side load;
@@ -80,14 +85,18 @@ def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, p
     steering-wheel rate is limited to ``max_steer_rate_radps`` (ASSUMED 5 rad/s = 290 deg/s, a quick
     driver): from the straight start its first command on a circle is a step of up to ~70 deg, which
     the implicit solver does not survive in one step. ``steer_lag_s``: a first-order lag on the
-    follower's command (a driver's neuromuscular lag; 0: none)."""
+    follower's command (a driver's neuromuscular lag; 0: none). ``anti_lock``: an ABS
+    (:class:`~nu_exudyn.vehicle.anti_lock.SlipControl`) on the brakes. ``speed_profile(t)``: the cruise
+    control's set speed [m/s] over time; the car starts at ``speed_profile(0)``."""
     V = float(speed_mps if speed_mps is not None else man.speed_mps)
+    if speed_profile is not None:
+        V = float(speed_profile(0.0))
     t_end = float(t_end_s if t_end_s is not None else man.duration_s)
     event = event_s if event_s is not None else man.condition("event_s", None)
     g = car.vehicle.global_
     inputs = man.inputs
     cruise = with_setpoint(car.default_cruise(V), V) if man.cruise_control else None
-    drive_ctl = _SwitchedDrive(cruise, inputs.drive_torque_Nm, event)
+    drive_ctl = _SwitchedDrive(cruise, inputs.drive_torque_Nm, event, speed_profile)
 
     def brake(t):
         share = float(inputs.brake_torque_Nm(t)) / g.max_brake_torque_Nm
@@ -118,7 +127,7 @@ def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, p
             last[0] += min(max(step, -dmax), dmax)
             return last[0]
     res = car.run(V * 3.6, t_end, step_s=step_s, drive=drive_ctl, brake=brake, steer=steer,
-                  chassis_load=chassis_load, record_every=record_every)
+                  chassis_load=chassis_load, record_every=record_every, anti_lock=anti_lock)
     res.meta.update({"manoeuvre": man.name, "manoeuvre_digest": man.digest(), "event_s": event})
     return res
 

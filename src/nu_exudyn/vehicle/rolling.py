@@ -179,7 +179,8 @@ class CarTyre:
             mbs.SetLoadParameter(self._loads[2], "load", M_axle + spin_torque_Nm)
         self.last = {"force": F, "torque": M, "Fx_N": Fx, "Fy_N": Fy, "Fz_N": Fz, "Mz_Nm": Mz, "r_m": r,
                      "V_mps": V, "Omega_radps": Omega, "phi_rad": phi, "gamma_rad": gamma,
-                     "kappa_lag": kappa_lag, "alpha_lag_rad": alpha_lag, "spin_axis": a, "M_axle_Nm": M_axle,
+                     "kappa_lag": kappa_lag, "alpha_lag_rad": alpha_lag,
+                     "kappa_kinematic": minus_vsx / abs(V) if abs(V) > 0.1 else 0.0, "spin_axis": a, "M_axle_Nm": M_axle,
                      "hub_omega_axle_radps": _dot(w, a)}
         return self.last
 

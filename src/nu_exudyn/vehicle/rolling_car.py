@@ -75,6 +75,7 @@ class RollingCar:
             self.tyres[name] = t
         self.drive = None
         self.brake = None
+        self.anti_lock = None
         self._add_drive_and_brakes()
         self._wheel_mass = car.wheel.mass_kg
 
@@ -83,9 +84,10 @@ class RollingCar:
         self._drive_torque = 0.0
         self._chassis_torque = self.mbs.CreateTorque(itemNumber=self.fv.chassis, show=False)
 
-    def _wheel_torques(self, t):
+    def _wheel_torques(self, t, h=0.0):
         """(spin torque, hub reaction about the axle) [N m] per corner: brake against the wheel's spin
-        relative to its hub, drive shared by the rear wheels (reacted by the body-mounted final drive)."""
+        relative to its hub (scaled by the anti-lock's factor, advanced over ``h``, when there is one),
+        drive shared by the rear wheels (reacted by the body-mounted final drive)."""
         g = self.vehicle.global_
         out = {}
         for name, tyre in self.tyres.items():
@@ -95,6 +97,8 @@ class RollingCar:
                 level = min(max(float(self.brake(t)), 0.0), 1.0)
                 o = tyre.last
                 rel = tyre.spin_rate(self.mbs) - (o["hub_omega_axle_radps"] if o else 0.0)
+                if self.anti_lock is not None and o:
+                    level *= self.anti_lock.update(name, h, o["kappa_kinematic"], o["V_mps"])
                 Tb = -0.5 * share * g.max_brake_torque_Nm * level * math.tanh(rel / BRAKE_SPIN_SCALE_RADPS)
             Td = 0.5 * self._drive_torque if name[0] == "r" else 0.0
             out[name] = (Tb + Td, -Tb)
@@ -152,7 +156,7 @@ class RollingCar:
                 "yaw_rate": w[2]}
 
     def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, steer=None, chassis_load=None,
-            record_every=1, spectral_radius=0.8, progress=None, newton_tolerance=1e-8) -> Result:
+            record_every=1, spectral_radius=0.8, progress=None, newton_tolerance=1e-8, anti_lock=None) -> Result:
         """Drive from ``speed_kmh`` (straight ahead, settled) for ``t_end_s``.
 
         ``drive``: controller with ``step(dt, v_mps) -> torque`` (None: :meth:`default_cruise` at the
@@ -160,13 +164,17 @@ class RollingCar:
         ``steer(t, state) -> delta_sw`` [rad] (state: :meth:`state`), or an open-loop signal
         ``steer(t)`` (anything with ``sample``); None: steering wheel held straight.
         ``chassis_load(t, state) -> (Fy_N, Mz_Nm)``: a side force and yaw moment on the chassis CoG
-        (crosswind), world y and z.
+        (crosswind), world y and z. ``anti_lock``: a :class:`~nu_exudyn.vehicle.anti_lock.SlipControl`
+        that scales each wheel's brake torque (None: no ABS).
         """
         V = float(speed_kmh) / 3.6
         if not (math.isfinite(V) and V >= 0.0):
             raise ValueError(f"speed_kmh must be a finite number >= 0, got {speed_kmh!r}")
         self.drive = self.default_cruise(V) if drive is None else (drive or None)
         self.brake = brake
+        self.anti_lock = anti_lock
+        if anti_lock is not None:
+            anti_lock.reset()
         self._set_initial_state(V)
         mbs, fv = self.mbs, self.fv
         chassis_node = self.builder.node(fv.chassis)
@@ -209,7 +217,7 @@ class RollingCar:
                 fy, mz = chassis_load(t + h, st)
                 mbs_.SetLoadParameter(side, "loadVector", [0.0, float(fy), 0.0])
                 mbs_.SetLoadParameter(yaw_moment, "loadVector", [0.0, 0.0, float(mz)])
-            torques = self._wheel_torques(t)
+            torques = self._wheel_torques(t, h)
             for name, tyre in self.tyres.items():
                 tyre.advance(mbs_, h, *torques[name])
             a = self.tyres["rl"].last["spin_axis"]
