@@ -23,33 +23,33 @@ DEG = 180.0 / math.pi
 STEP_S = 2e-3              # measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report)
 RECORD_S = 0.01            # histories at 100 Hz: 25 samples per period of 4 Hz
 #: ASSUMED driver's feed-forward understeer [rad/(m/s^2)] (road wheel, all path-following tests): about
-#: what the car needs (measured at 4 m/s^2 on the circle), so that the path follower's integral has
-#: little left to do and the car settles in a few seconds; a steady state on the circle does not depend
-#: on it, the lane change's path error does (a driver who knows the car)
-DRIVER_UNDERSTEER_RAD_PER_MPS2 = 0.009
+#: what the car needs (measured at 4 m/s^2 on the circle: (49 - 29.7) deg / 18.3 / 4 m/s^2 unloaded,
+#: slightly less loaded), so that the path follower's integral has little left to do and the car
+#: settles in a few seconds; a steady state on the circle does not depend on it, the lane change's path
+#: error does (a driver who knows the car)
+DRIVER_UNDERSTEER_RAD_PER_MPS2 = 0.0045
 #: ASSUMED driver on the closed-loop tests, replacing the manoeuvre files' preview (0.8 / 0.5 s) and
-#: integral gain (0.004): with those the driver and the car's lightly damped 1.2-1.7 Hz roll/yaw mode
-#: oscillate (steering-wheel spread up to 90 deg in the ISO 4138 window at 2 m/s^2); a longer preview,
-#: half the integral gain and a 0.2 s lag on the command (a driver's neuromuscular lag) hold the
-#: unloaded car steady to 0.5 deg (measured at 2 m/s^2)
+#: integral gain (0.004): with those the driver and the car's 1.1-1.4 Hz yaw/roll mode oscillate. A
+#: preview of 1.2 s, half the integral gain and a 0.1 s lag on the command (a driver's neuromuscular lag)
+#: hold the car steady in the ISO 4138 window (steering-wheel spread, measured: 0.25 / 0.26 deg at
+#: 4 m/s^2 unloaded / loaded, 0.41 / 3.1 deg at 6 m/s^2); a 0.2 s lag left 4 and 10 deg loaded
 DRIVER_PREVIEW_S = 1.2
-#: ASSUMED random-steer peak [deg]: the manoeuvre file's 35 deg (sized on the bicycle reference) takes
-#: the car to 4.9 m/s^2 at its 1.4 Hz resonance, above the thesis's 4 m/s^2 linear bound (p. 36); 25 deg
-#: held it with the steering ratio 20.45, 22 deg is the same road-wheel angle at Table A.2's 18.3
-RANDOM_STEER_PEAK_DEG = 22.0
+#: ASSUMED preview of the lane-change driver: 1.2 s cuts the ISO 3888-1 lanes (the centre line leaves
+#: all three at 80 km/h), 0.8 s overshoots the loaded car's exit; 1.0 s keeps the unloaded car's centre
+#: line inside every lane (measured; path deviation 0.54 m)
+LANE_CHANGE_PREVIEW_S = 1.0
 DRIVER_OFFSET_INTEGRAL_GAIN = 0.002
-DRIVER_LAG_S = 0.2
+DRIVER_LAG_S = 0.1
 #: ASSUMED entry of an ISO 4138 step: the car starts straight at the entry speed and the driver turns
 #: onto the circle at a_y <= 3 m/s^2; the cruise control then raises a_y at 1 m/s^2 per second to the
 #: step's. Entering at the step's speed directly (a step of curvature) made the driver overshoot past
 #: the tyres' limit at 7 m/s^2 (the car spun); ISO 4138 allows any way of reaching the steady state
 ENTRY_AY_MPS2 = 3.0
 ENTRY_AY_RATE_MPS3 = 1.0
-#: ASSUMED J-turn steering-wheel step [deg]: ISO 7401 asks for a steady a_y of 4 m/s^2 at 100 km/h; the
-#: manoeuvre file's 15 deg was sized on the bicycle reference, the car (steering compliance, rear roll
-#: steer) gave ~0.068 (m/s^2)/deg there with the steering ratio 20.45, so ~60 deg; 54 deg is the same
-#: road-wheel angle at Table A.2's 18.3 (the study reports the a_y reached)
-J_TURN_STEER_DEG = 54.0
+#: J-turn (ISO 7401 step): the steering-wheel step is sized as a test driver does, by a pre-run: the
+#: manoeuvre file's first guess, then scaled by the a_y asked for over the a_y it gave (two iterations;
+#: the study reports the a_y reached and the step used)
+J_TURN_SIZING_RUNS = 3
 
 
 @dataclass(frozen=True)
@@ -155,7 +155,7 @@ def _driver(car, man, preview_s=DRIVER_PREVIEW_S):
 def point_random_steer(load_state, timing: Timing, segment_s=20.0):
     """H1 over Welch segments of ``segment_s`` (20 s: 0.05 Hz resolution, ample below 4 Hz)."""
     man = load_manoeuvre("iso7401-random-steer")
-    sig = replace(man.inputs.steering_wheel_rad, peak=math.radians(RANDOM_STEER_PEAK_DEG))
+    sig = man.inputs.steering_wheel_rad
     duration = timing.duration_s - timing.settle_s
     seg = min(segment_s, duration / 2.0)
     if duration < sig.duration_s:
@@ -205,7 +205,8 @@ def point_lane_change(load_state, timing: Timing):
     car = _car(load_state)
     run_in = timing.settle_s * man.speed_mps        # the straight before the entry gate
     placed = path_through_start(man.path, car, run_in_m=run_in)
-    res = _drive(car, man, t_end_s=timing.duration_s, path=placed, follower=_driver(car, man))
+    res = _drive(car, man, t_end_s=timing.duration_s, path=placed,
+                 follower=_driver(car, man, preview_s=LANE_CHANGE_PREVIEW_S))
     x0 = placed.x_m[0] + (-man.path.x_m[0])          # the entry gate (x = 0 of the track)
     x = res["x_m"] - x0
     rows = []
@@ -268,8 +269,17 @@ def _step_point(man, load_state, timing, stiff=False):
 
 def point_j_turn(load_state, timing: Timing):
     man = load_manoeuvre("iso7401-j-turn")
-    sig = replace(man.inputs.steering_wheel_rad, amplitude=math.radians(J_TURN_STEER_DEG))
-    return _step_point(man.with_inputs(steering_wheel_rad=sig), load_state, timing)
+    target = man.condition("steady_lateral_acceleration_mps2")
+    sig = man.inputs.steering_wheel_rad
+    for _ in range(J_TURN_SIZING_RUNS):
+        step = sig
+        out = _step_point(man.with_inputs(steering_wheel_rad=step), load_state, timing)
+        ay = next(v for q, v, _ in out["metrics"] if q == "ay_steady_state")
+        if not (math.isfinite(ay) and abs(ay) > 0.1):
+            break
+        sig = replace(step, amplitude=step.amplitude * target / abs(ay))
+    out["metrics"].append(("steering_wheel_step", math.degrees(step.amplitude), "deg"))
+    return out
 
 
 def point_steering_step(load_state, compliance, timing: Timing):

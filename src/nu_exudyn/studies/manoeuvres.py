@@ -217,7 +217,8 @@ def _derived_rows(study, df) -> list:
         # the bicycle-model side slip the thesis quotes, with the car's own data (rear axle C2 from the
         # Magic Formula at the rear corner loads), over the a_y range of the points: ISO sign (+ left)
         ref = bicycle_from_vehicle(ls, car)
-        ay = np.linspace(0.0, max(8.0, float(sw["x"].max()) if len(sw) else 8.0), 17)
+        # over the held steps only: a step where the car left the circle has no meaningful a_y
+        ay = np.linspace(0.0, max(8.0, float(held["x"].max()) if len(held) else 8.0), 17)
         b = handling.bicycle_sideslip(ref.a_m, ref.b_m, ref.mass_kg, np.sqrt(ay * R), R,
                                       ref.rear_cornering_stiffness_N_per_rad)
         for x, y in zip(ay, np.degrees(b["beta_rad"])):

@@ -45,7 +45,12 @@ def _points(*names):
 # along the arm's swing axis, which the rear pivot holds: only its y rate is free. The points: the ball
 # joint's and the links' heights set the roll centre (the jacking that dominates the lateral compliance)
 # and the bump toe, the strut top's y its tilt, the rear pivot's y and the links' x the compliance steer
-# under braking.
+# under braking. The ball joint's x and the strut's x (fore-aft, as a whole) set the lateral compliance
+# steer at little cost in bump toe: moving the ball joint forwards and the leading link's outer point
+# backwards brings the stiffness centre of the hub's lateral supports towards the contact patch, and
+# their effects on the braking toe and the Mz steer nearly cancel. With them Table 3.2's small lateral
+# toe-in comes out without a bump toe-in cancelling an elastic one through the jacking. The rear
+# pivot's z and the integral link's lower end complete the arm, the leading link's outer y its lever.
 FREE = {
     "front": (Free("bushing_kx", "rate"), Free("bushing_ky", "rate"), Free("rack_rate", "rate"),
               Free("arb_rate", "rate"), Free("spring_rate", "rate"))
@@ -55,21 +60,25 @@ FREE = {
              Free("leading_link_ky", "rate"), Free("rear_link_ky", "rate"))
             + _points("lca_outer_rear.z", "damper_top.y", "leading_link_inner.z", "lca_rear_inner.y",
                       "leading_link_inner.x", "leading_link_outer.x", "lca_front_inner.z",
-                      "leading_link_outer.z", "rear_link_inner.z", "rear_link_outer.x"),
+                      "leading_link_outer.z", "rear_link_inner.z", "rear_link_outer.x",
+                      "lca_outer_rear.x", "strut.x", "lca_rear_inner.z", "leading_link_outer.y",
+                      "lca_outer_front.z"),
 }
 FRONT_FREE = FREE["front"]
 # grouped hardpoints: "lca_inner.z" moves both inner arm joints (the front stays 5 mm above the rear, as
-# the thesis placed it, p. 27); "strut.y" moves the rear strut sideways as a whole
+# the thesis placed it, p. 27); "strut.x" moves the rear strut fore-aft as a whole
 _GROUPS = {"lca_inner": ("lca_front", "lca_rear"), "strut": ("damper_top", "damper_lower")}
 
 #: kinematic aims of section 3.2 without numbers, as one-sided penalties (quantity, sign, scale,
 #: margin): value * sign should be >= margin, a miss costs (margin - value * sign) / scale. Front:
 #: toe-out during bounce, a toe-in gradient of at most -1 deg/m (0.05 deg per 50 mm: clearly toe-out,
-#: yet small). Rear: "small toe-change" (p. 26), within +-15 deg/m, a soft penalty: without it the tuning
-#: lets the lateral force's jacking times a large bump toe-in cancel the elastic lateral toe-in, and the
-#: roll steer makes the full car weave at 150 km/h (see [rear.tuned] in the data file).
+#: yet small). Rear: "small toe-change" (p. 26), within +-5 deg/m (0.25 deg per 50 mm, a typical
+#: passenger-car rear), a steep penalty (0.05 deg/m beyond it costs as much as a 10 % miss): without it
+#: the tuning lets the lateral force's jacking times a large bump toe-in cancel the elastic lateral
+#: toe-in, and that roll steer leaves the full car's coupled yaw/roll mode (~1.1 Hz) nearly undamped
+#: (see [rear.tuned] in the data file).
 AIMS = {"front": (("toe-in per bounce travel", -1.0, 1.0, 1.0),),
-        "rear": (("toe-in per bounce travel", -1.0, 5.0, -15.0), ("toe-in per bounce travel", 1.0, 5.0, -15.0))}
+        "rear": (("toe-in per bounce travel", -1.0, 0.5, -5.0), ("toe-in per bounce travel", 1.0, 0.5, -5.0))}
 
 
 def _scale_mount(mount, axis, f):
