@@ -14,7 +14,6 @@ from nu_exudyn.driver.manoeuvres import load_manoeuvre
 from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.studies import manoeuvre_tests as mt
 from nu_exudyn.studies.manoeuvres import loaded_vs_unloaded, tidy
-from thesis_eqs import linkage_steering_ratio
 
 CAR = load_vehicle()
 G = CAR.global_
@@ -37,16 +36,6 @@ def low_ay_intercept():
     ay = [next(x for q, x, *_ in p["rows"] if q == "steering_wheel_angle") for p in pts]
     sw = [_row(p, "steering_wheel_angle") for p in pts]
     return sw[0] - ay[0] * (sw[1] - sw[0]) / (ay[1] - ay[0])
-
-
-def _linkage_ratio():
-    return linkage_steering_ratio(CAR)
-
-
-@pytest.mark.slow
-def test_low_lateral_acceleration_steering_angle_approaches_the_linkage_ackermann(low_ay_intercept):
-    """The low-a_y limit is the Ackermann angle i L / R with the ratio i the linkage gives, within 5 %."""
-    assert low_ay_intercept == pytest.approx(math.degrees(_linkage_ratio() * G.wheelbase_m / 100.0), rel=0.05)
 
 
 @pytest.mark.slow

@@ -121,8 +121,7 @@ def point_steady_circular(load_state, ay_mps2, timing: Timing):
     profile, ramp = _entry_profile(V, R)
     timing = Timing(timing.settle_s + ramp, timing.duration_s + ramp)
     car = _car(load_state)
-    res = _drive(car, man, speed_mps=V, t_end_s=timing.duration_s, follower=_driver(car, man),
-                 speed_profile=profile)
+    res = _drive(car, man, t_end_s=timing.duration_s, follower=_driver(car, man), speed_profile=profile)
     t_from = timing.duration_s - min(man.condition("steady_window_s"), timing.duration_s - timing.settle_s)
     m = {k: _window_mean(res, k, t_from) for k in ("ay_body_mps2", "delta_sw_rad", "beta_rad", "roll_rad",
                                                      "yaw_rate_radps", "v_body_mps")}

@@ -9,6 +9,7 @@ summary carries the same scalars as ``metric_unit@load_state[,variant]``; ids of
 ``vehicle/thesis_reference.csv`` as keys where a metric answers a thesis number).
 """
 import math
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -22,43 +23,56 @@ KIND = "manoeuvre"
 #: the study's wall time (~50 s a point) and keep two points below 1 m/s^2 for the Ackermann limit
 _ISO4138_STEPS = (0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0)
 
-# name -> (point function, full grid, quick grid, full Timing, quick Timing, manoeuvre file, figure, title)
-# grids: tuples of point arguments after the load state ("" for none); durations are simulated seconds
+
+
+class _Test(NamedTuple):
+    """One manoeuvre study. Grids: tuples of point arguments after the load state; durations are
+    simulated seconds."""
+    point: object
+    grid: list
+    quick_grid: list
+    timing: object
+    quick_timing: object
+    file: str
+    figure: str
+    title: str
+
+
 _TESTS = {
-    "iso4138-steady-circular": (
+    "iso4138-steady-circular": _Test(
         mt.point_steady_circular, [(ls, a) for ls in LOAD_STATES for a in _ISO4138_STEPS],
         [(ls, 2.0) for ls in LOAD_STATES], mt.Timing(4.5, 7.5), mt.Timing(1.5, 2.5),
         "iso4138-steady-circular", "Figs. 3.18, 3.20",
         "Steady-state circular test, R = 100 m: steering-wheel angle, side slip and roll against a_y"),
-    "iso7401-random-steer": (
+    "iso7401-random-steer": _Test(
         mt.point_random_steer, [(ls,) for ls in LOAD_STATES], [("unloaded",)], mt.Timing(2.0, 124.0),
         mt.Timing(0.5, 6.5), "iso7401-random-steer", "Figs. 3.19, 3.21",
         "Random steer at 100 km/h: yaw rate / steer, a_y / steer, roll / a_y (H1, coherence), 0-4 Hz"),
-    "iso3888-lane-change": (
+    "iso3888-lane-change": _Test(
         mt.point_lane_change, [(ls,) for ls in LOAD_STATES], [("unloaded",)], mt.Timing(1.0, 7.8),
         mt.Timing(0.5, 3.0), "iso3888-lane-change", "Appendix B: lane change",
         "Double lane change (ISO 3888-1) at 80 km/h, path-following driver (thesis Fig. B.1)"),
-    "iso7401-j-turn": (
+    "iso7401-j-turn": _Test(
         mt.point_j_turn, [(ls,) for ls in LOAD_STATES], [("unloaded",)], mt.Timing(1.0, 5.0),
         mt.Timing(0.5, 2.0), "iso7401-j-turn", "Fig. B.2",
         "Step steer (J-turn) at 100 km/h: overshoot and response times of yaw rate and a_y"),
-    "braking-straight": (
+    "braking-straight": _Test(
         mt.point_braking, [(ls, 100.0) for ls in LOAD_STATES], [("unloaded", 100.0)], mt.Timing(1.5, 6.5),
         mt.Timing(0.3, 4.2), "braking-straight", "Table B.1",
         "Straight-line braking from 100 km/h: stopping distance, time, mean deceleration"),
-    "iso7975-brake-in-turn": (
+    "iso7975-brake-in-turn": _Test(
         mt.point_brake_in_turn, [(ls, a) for ls in LOAD_STATES for a in (2.0, 4.0, 6.0)], [("unloaded", 4.0)],
         mt.Timing(6.0, 8.0), mt.Timing(1.0, 2.2), "iso7975-brake-in-turn", "Fig. B.3",
         "Brake in a turn, R = 100 m, a_y0 = 4 m/s^2: values 1 s after the brake onset"),
-    "iso7975-power-off": (
+    "iso7975-power-off": _Test(
         mt.point_power_off, [(ls,) for ls in LOAD_STATES], [("unloaded",)], mt.Timing(6.0, 8.0),
         mt.Timing(1.0, 2.2), "iso7975-power-off", "Fig. B.4",
         "Power-off in a turn, R = 100 m, a_y0 = 4 m/s^2: values 1 s after the throttle release"),
-    "iso12021-crosswind": (
+    "iso12021-crosswind": _Test(
         mt.point_crosswind, [("unloaded", "front_to_rear"), ("loaded", "front_to_rear"), ("unloaded", "at_cog")],
         [("unloaded", "front_to_rear")], mt.Timing(1.44, 3.5), mt.Timing(0.3, 1.8), "iso12021-crosswind",
         "Fig. B.5", "Crosswind 18 m/s over 28.3 m, steering held: applied front to rear, and at the CoG"),
-    "fig3-5-steering-step": (
+    "fig3-5-steering-step": _Test(
         mt.point_steering_step, [(ls, c) for ls in LOAD_STATES for c in ("compliant", "rigid")],
         [("unloaded", "compliant"), ("unloaded", "rigid")], mt.Timing(1.0, 4.0), mt.Timing(0.5, 1.5),
         "fig3-5-steering-step", "Fig. 3.5",
@@ -76,13 +90,13 @@ THESIS_KEYS = {
 
 
 def manoeuvre_studies() -> list:
-    return [Study(name=name, figure=spec[6], title=spec[7], kind=KIND, tyre="radial_vehicle")
+    return [Study(name=name, figure=spec.figure, title=spec.title, kind=KIND, tyre="radial_vehicle")
             for name, spec in _TESTS.items()]
 
 
 def manoeuvre_grid(study, quick: bool) -> list:
     spec = _TESTS[study.name]
-    return list(spec[2] if quick else spec[1])
+    return list(spec.quick_grid if quick else spec.grid)
 
 
 def manoeuvre_files(study) -> list:
@@ -92,8 +106,8 @@ def manoeuvre_files(study) -> list:
              d / "tyres" / "radial_vehicle.toml"]
     from ..models.magic_formula import MagicFormulaTyre
     files.append(d / "tyres" / MagicFormulaTyre.DEFAULT_FILE)
-    if _TESTS[study.name][5]:
-        files.append(d / "manoeuvres" / f"{_TESTS[study.name][5]}.toml")
+    if _TESTS[study.name].file:
+        files.append(d / "manoeuvres" / f"{_TESTS[study.name].file}.toml")
     return files
 
 
@@ -105,8 +119,7 @@ class _Point:
 
     def __call__(self, point):
         spec = _TESTS[self.name]
-        timing = spec[4] if self.quick else spec[3]
-        return spec[0](*point, timing=timing)
+        return spec.point(*point, timing=spec.quick_timing if self.quick else spec.timing)
 
 
 def _variant(point) -> str:

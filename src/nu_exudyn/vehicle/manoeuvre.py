@@ -87,10 +87,11 @@ def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, p
     the implicit solver does not survive in one step. ``steer_lag_s``: a first-order lag on the
     follower's command (a driver's neuromuscular lag; 0: none). ``anti_lock``: an ABS
     (:class:`~nu_exudyn.vehicle.anti_lock.SlipControl`) on the brakes. ``speed_profile(t)``: the cruise
-    control's set speed [m/s] over time; the car starts at ``speed_profile(0)``."""
-    V = float(speed_mps if speed_mps is not None else man.speed_mps)
-    if speed_profile is not None:
-        V = float(speed_profile(0.0))
+    control's set speed [m/s] over time; the car starts at ``speed_profile(0)`` (not with ``speed_mps``)."""
+    if speed_profile is not None and speed_mps is not None:
+        raise ValueError("drive: give speed_mps or speed_profile, not both")
+    V = float(speed_profile(0.0) if speed_profile is not None
+              else speed_mps if speed_mps is not None else man.speed_mps)
     t_end = float(t_end_s if t_end_s is not None else man.duration_s)
     event = event_s if event_s is not None else man.condition("event_s", None)
     g = car.vehicle.global_

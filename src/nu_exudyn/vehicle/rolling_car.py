@@ -90,11 +90,12 @@ class RollingCar:
         drive shared by the rear wheels (reacted by the body-mounted final drive)."""
         g = self.vehicle.global_
         out = {}
+        demand = min(max(float(self.brake(t)), 0.0), 1.0) if self.brake is not None else 0.0
         for name, tyre in self.tyres.items():
             Tb = 0.0
             if self.brake is not None:
                 share = g.brake_front_share if name[0] == "f" else 1.0 - g.brake_front_share
-                level = min(max(float(self.brake(t)), 0.0), 1.0)
+                level = demand
                 o = tyre.last
                 rel = tyre.spin_rate(self.mbs) - (o["hub_omega_axle_radps"] if o else 0.0)
                 if self.anti_lock is not None and o:
