@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 
 import nu_exudyn as nu
+from nu_exudyn import scriptargs
 
 
 def number(name, allow_zero=False):
@@ -34,17 +35,17 @@ def number(name, allow_zero=False):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tyre", default="bias_ply", help="tyre set name (vehicle/tyres/) or .toml path")
-    p.add_argument("--speed-kmh", type=number("--speed-kmh"), default=100.0)
-    p.add_argument("--runout-mm", type=number("--runout-mm", allow_zero=True), default=2.5, help="first-harmonic radial runout")
-    p.add_argument("--cfza", type=number("--cfza", allow_zero=True), default=0.0, help="radial-stiffness variation CFza [N/m]")
-    p.add_argument("--theta-deg", type=float, default=0.0, help="phase of the stiffness variation to the runout [deg]")
+    p.add_argument("--speed-kmh", type=scriptargs.speed_kmh, default=100.0)
+    p.add_argument("--runout-mm", type=scriptargs.runout_mm, default=2.5, help="first-harmonic radial runout")
+    p.add_argument("--cfza", type=scriptargs.stiffness_variation_N_per_m, default=0.0, help="radial-stiffness variation CFza [N/m]")
+    p.add_argument("--theta-deg", type=scriptargs.angle_deg, default=0.0, help="phase of the stiffness variation to the runout [deg]")
     p.add_argument("--tyre-model", default="single_point", help="single_point | rigid_ring")
     p.add_argument("--nonuniformity", default=None,
                    help="a name from vehicle/nonuniformity/catalogue.toml, or several joined by '+' "
                         "(replaces --runout-mm/--cfza)")
     p.add_argument("--profile", type=Path, default=None,
                    help="measured radial force profile CSV (angle_deg,Fz_N), turned into runout (section 5.3)")
-    p.add_argument("--target-fz-amp", type=number("--target-fz-amp"), default=None,
+    p.add_argument("--target-fz-amp", type=scriptargs.force_amplitude_N, default=None,
                    help="scale --profile to this fixed-axle Fz amplitude [N]")
     p.add_argument("--plot", type=Path, default=Path("fixed_axle.png"), help="where to save the plot")
     args = p.parse_args(argv)

@@ -13,7 +13,7 @@ import math
 import sys
 
 from nu_exudyn.errors import InputError
-from nu_exudyn.scriptargs import positive_number
+from nu_exudyn import scriptargs
 from nu_exudyn.params.nonuniformity_data import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.params.vehicle import load_vehicle
@@ -40,10 +40,10 @@ def main(argv=None):
     p.add_argument("--vehicle", default="bmw_e39", help="vehicle set name (vehicle/NAME.toml) or path")
     p.add_argument("--case", default="unloaded", choices=("unloaded", "loaded"))
     p.add_argument("--tyre", default="radial_vehicle", help="tyre set name or .toml path")
-    p.add_argument("--speed-kmh", type=positive_number, default=80.0)
+    p.add_argument("--speed-kmh", type=scriptargs.speed_kmh, default=80.0)
     p.add_argument("--nonuniformity", default="runout",
                    help="name(s) from vehicle/nonuniformity/catalogue.toml joined by '+', or 'none'")
-    p.add_argument("--theta-deg", type=float, default=None, help="phase of a stiffness variation [deg]")
+    p.add_argument("--theta-deg", type=scriptargs.angle_deg, default=None, help="phase of a stiffness variation [deg]")
     p.add_argument("--static", action="store_true", help="static equilibrium and eigenfrequencies only")
     args = p.parse_args(argv)
     try:

@@ -12,17 +12,17 @@ import math
 import sys
 
 import nu_exudyn as nu
-from nu_exudyn.scriptargs import positive_number
+from nu_exudyn import scriptargs
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tyre", default="radial_vehicle", help="tyre set name or .toml path")
     p.add_argument("--tyre-model", default="single_point", help="single_point | rigid_ring")
-    p.add_argument("--speed-kmh", type=positive_number, default=80.0)
+    p.add_argument("--speed-kmh", type=scriptargs.speed_kmh, default=80.0)
     p.add_argument("--nonuniformity", default="runout",
                    help="name(s) from vehicle/nonuniformity/catalogue.toml joined by '+'")
-    p.add_argument("--theta-deg", type=float, default=None, help="phase of a stiffness variation [deg]")
+    p.add_argument("--theta-deg", type=scriptargs.angle_deg, default=None, help="phase of a stiffness variation [deg]")
     p.add_argument("--modes", action="store_true", help="print the eigen-analysis and stop")
     args = p.parse_args(argv)
     try:

@@ -1,9 +1,11 @@
-"""Reading TOML parameter files with errors that name the file and the key."""
+"""Reading TOML parameter files with errors that name the file and the key; every number is checked
+against the physical band of the unit its key names (:mod:`nu_exudyn.params.plausibility`)."""
 import math
 import tomllib
 from pathlib import Path
 
 from ..errors import InputError
+from .plausibility import check_band
 
 
 def read_toml(path: Path) -> dict:
@@ -26,6 +28,8 @@ def take_number(path, key, value, *, positive=False, non_negative=False) -> floa
         raise InputError(path, key, f"must be > 0, got {value!r}")
     if non_negative and value < 0.0:
         raise InputError(path, key, f"must be >= 0, got {value!r}")
+    # the unit in the key's name gives a physical band (params.plausibility): a slipped unit stops here
+    check_band(path, key, value)
     return value
 
 

@@ -11,6 +11,7 @@ import hashlib
 from ..errors import InputError
 from ..paths import vehicle_dir
 from ._toml import read_toml, take_number, take_number_list
+from .plausibility import check_tyre
 
 
 @dataclass(frozen=True)
@@ -123,6 +124,7 @@ def load_tyre(name_or_path="bias_ply") -> TyreParams:
             out[key] = take_number(path, key, values[key], positive=key in _POSITIVE or key == "re0_m",
                                    non_negative=key in _NON_NEGATIVE or key == "eta")
     _check_rolling_radius(path, out)
+    check_tyre(path, out)
     description = raw.get("description", "")
     if not isinstance(description, str):
         raise InputError(path, "description", "expected a string")
