@@ -84,6 +84,8 @@ from ..paths import vehicle_dir
 from ..params.tir import TirParams, load_tir
 
 FORMATS = ("PAC2002", "MF_05")
+# FITTYP of the MF 6.x coefficient sets; their files say PROPERTY_FILE_FORMAT = 'USER' or 'MF-TYRE' or similar
+MF6_FITTYPS = (61, 62)
 
 REQUIRED = (
     "FNOMIN", "UNLOADED_RADIUS",
@@ -106,6 +108,22 @@ COMBINED_DEFAULTS = {
     "RHY1": 0.0, "RHY2": 0.0, "RVY1": 0.0, "RVY2": 0.0, "RVY3": 0.0, "RVY4": 0.0, "RVY5": 0.0, "RVY6": 0.0,
 }
 RELAXATION_DEFAULTS = {"PTX1": 1.0, "PTX2": 0.0, "PTX3": 0.0, "PTY1": 1.25, "PTY2": 2.0}
+# MF 6.1/6.2 coefficients (absent from PAC2002: their defaults make every term vanish, PKY4 = 2 gives
+# PAC2002's 2 atan in Ky); inflation pressure (PP..), camber stiffness (PKY6, PKY7), curvature with camber
+# (PEY5), residual torque with |camber| (QDZ10, QDZ11), combined slip with camber (RBX3, RBY4), load and
+# pressure dependence of the carcass stiffnesses (PCFX.., PCFY..), the camber scale factors LKYC/LKZC
+MF6_DEFAULTS = {
+    "PPX1": 0.0, "PPX2": 0.0, "PPX3": 0.0, "PPX4": 0.0, "PPY1": 0.0, "PPY2": 0.0, "PPY3": 0.0, "PPY4": 0.0,
+    "PPY5": 0.0, "PPZ1": 0.0, "PPZ2": 0.0, "PKY4": 2.0, "PKY5": 0.0, "PKY6": 0.0, "PKY7": 0.0, "PEY5": 0.0,
+    "QDZ10": 0.0, "QDZ11": 0.0, "RBX3": 0.0, "RBY4": 0.0, "LKYC": 1.0, "LKZC": 1.0, "LMUV": 0.0,
+    "PCFX1": 0.0, "PCFX2": 0.0, "PCFX3": 0.0, "PCFY1": 0.0, "PCFY2": 0.0, "PCFY3": 0.0,
+    "LONGITUDINAL_STIFFNESS": 0.0, "LATERAL_STIFFNESS": 0.0,
+}
+# each family ignores the other's terms (a PAC2002 file has no PKY4; an MF 6.x file no PHY3): value used
+_PAC2002_ONLY = {"PHY3": 0.0, "LGAX": 1.0, "LGAY": 1.0, "LGAZ": 1.0}
+_MF6_ONLY = dict(MF6_DEFAULTS)
+# MF 6.x: the friction scale factor of the vertical shifts, lambda' = A lambda / (1 + (A - 1) lambda)
+_A_MU = 10.0
 RANGES = {"KPUMIN": -math.inf, "KPUMAX": math.inf, "ALPMIN": -math.inf, "ALPMAX": math.inf,
           "CAMMIN": -math.inf, "CAMMAX": math.inf, "FZMAX": math.inf}
 # a lag with sigma -> 0 (wheel unloading) would be infinitely stiff; below this length it is held
@@ -113,13 +131,19 @@ SIGMA_FLOOR_M = 0.01
 
 _DEFAULTS = {**{k: 1.0 for k in SCALE_FACTORS}, **{k: 0.0 for k in ABSENT_TERMS}, **COMBINED_DEFAULTS,
              **RELAXATION_DEFAULTS, **RANGES, "LONGVL": 16.7}
+_DEFAULTS.update(MF6_DEFAULTS)
 _NAMES = REQUIRED + tuple(_DEFAULTS)
+# an MF 6.x file carries no PHY3 (its camber shift comes from the camber stiffness PKY6/PKY7)
+REQUIRED_MF6 = tuple(n for n in REQUIRED if n != "PHY3")
+_DERIVED = ("Fz0p", "R0", "dpi", "LMUXp", "LMUYp", "MF6")
 
 Pac2002Coefficients = make_dataclass(
-    "Pac2002Coefficients", [(n, float) for n in _NAMES] + [("Fz0p", float), ("R0", float)],
+    "Pac2002Coefficients", [(n, float) for n in _NAMES] + [(n, float) for n in _DERIVED],
     frozen=True, slots=True)
-Pac2002Coefficients.__doc__ = ("The PAC2002 coefficients in SI, under their .tir names, plus the scaled "
-                               "nominal load Fz0p = FNOMIN*LFZO [N] and R0 = UNLOADED_RADIUS [m].")
+Pac2002Coefficients.__doc__ = ("The Magic Formula coefficients in SI, under their .tir names, plus the scaled "
+                               "nominal load Fz0p = FNOMIN*LFZO [N], R0 = UNLOADED_RADIUS [m], the relative "
+                               "inflation pressure dpi, the vertical-shift friction factors LMUXp/LMUYp and "
+                               "MF6 = 1.0 for an MF 6.1/6.2 set (0.0 for PAC2002).")
 
 
 def _sign(x):
@@ -138,14 +162,31 @@ _NP = SimpleNamespace(sin=np.sin, cos=np.cos, tan=np.tan, atan=np.arctan, exp=np
                       abs=np.abs, sign=np.sign, minimum=np.minimum, clip=np.clip)
 
 
+def family(tir: TirParams) -> str:
+    """'MF6' for an MF 6.1/6.2 file (FITTYP 61/62), 'PAC2002' for the MF 5.2 family, else InputError."""
+    if "FITTYP" in tir.numbers:
+        fittyp = tir.number("FITTYP")
+        if fittyp in MF6_FITTYPS:
+            return "MF6"
+    fmt = tir.string("PROPERTY_FILE_FORMAT", "").strip().upper()
+    if fmt in FORMATS:
+        return "PAC2002"
+    fittyp = tir.numbers.get("FITTYP")
+    got = f"PROPERTY_FILE_FORMAT {fmt!r}" + ("" if fittyp is None else f", FITTYP {fittyp:g}")
+    raise InputError(tir.source_file, "FITTYP", f"expected FITTYP 61 or 62 (MF 6.1/6.2) or PROPERTY_FILE_FORMAT "
+                     f"one of {', '.join(FORMATS)} (MF 5.2 family), got {got}")
+
+
 def coefficients_from_tir(tir: TirParams):
     """The model's coefficients from a parsed file; InputError for a missing or impossible one."""
-    fmt = tir.string("PROPERTY_FILE_FORMAT").strip().upper()
-    if fmt not in FORMATS:
-        raise InputError(tir.source_file, "PROPERTY_FILE_FORMAT",
-                         f"expected one of {', '.join(FORMATS)} (MF 5.2 family), got {fmt!r}")
-    values = {n: tir.number(n) for n in REQUIRED}
+    mf6 = family(tir) == "MF6"
+    values = {n: tir.number(n) for n in (REQUIRED_MF6 if mf6 else REQUIRED)}
     values.update({n: tir.number(n, d) for n, d in _DEFAULTS.items()})
+    # the other family's terms take the value that removes them (see _PAC2002_ONLY / _MF6_ONLY)
+    values.update(_PAC2002_ONLY if mf6 else _MF6_ONLY)
+    if values["LMUV"] != 0.0:
+        raise InputError(tir.source_file, "LMUV", "speed-dependent friction (LMUV != 0) is not implemented")
+    dpi = _relative_pressure(tir) if mf6 else 0.0
     for key in ("FNOMIN", "UNLOADED_RADIUS", "LFZO", "LMUX", "LMUY", "LONGVL"):
         if values[key] <= 0.0:
             raise InputError(tir.source_file, key, f"must be > 0, got {values[key]!r}")
@@ -154,7 +195,21 @@ def coefficients_from_tir(tir: TirParams):
     for lo, hi in (("KPUMIN", "KPUMAX"), ("ALPMIN", "ALPMAX"), ("CAMMIN", "CAMMAX")):
         if not values[lo] < values[hi]:
             raise InputError(tir.source_file, lo, f"must be < {hi} ({values[lo]!r} >= {values[hi]!r})")
-    return Pac2002Coefficients(**values, Fz0p=values["FNOMIN"] * values["LFZO"], R0=values["UNLOADED_RADIUS"])
+    # PAC2002 scales the vertical shifts with LMU itself, MF 6.x with lambda' (A_mu = 10)
+    primed = {f"{k}p": (_A_MU * values[k] / (1.0 + (_A_MU - 1.0) * values[k]) if mf6 else values[k])
+              for k in ("LMUX", "LMUY")}
+    return Pac2002Coefficients(**values, Fz0p=values["FNOMIN"] * values["LFZO"], R0=values["UNLOADED_RADIUS"],
+                               dpi=dpi, MF6=1.0 if mf6 else 0.0, **primed)
+
+
+def _relative_pressure(tir):
+    """dpi = (INFLPRES - NOMPRES)/NOMPRES of an MF 6.x file; 0 (nominal pressure) when either is absent."""
+    if "INFLPRES" not in tir or "NOMPRES" not in tir:
+        return 0.0
+    nominal = tir.number("NOMPRES")
+    if nominal <= 0.0:
+        raise InputError(tir.source_file, "NOMPRES", f"must be > 0, got {nominal!r}")
+    return (tir.number("INFLPRES") - nominal) / nominal
 
 
 def _mf_sin(m, B, C, D, E, x):
@@ -167,44 +222,62 @@ def _mf_cos(m, B, C, E, x):
     return m.cos(C * m.atan(Bx - E * (Bx - m.atan(Bx))))
 
 
+def _kx(m, c, Fz, dfz):
+    """Longitudinal slip stiffness Kx = dFx0/dkappa at kappa_x = 0 [N] (MF 6.x: with PPX1/PPX2)."""
+    return (Fz * (c.PKX1 + c.PKX2 * dfz) * m.exp(c.PKX3 * dfz) * (1.0 + c.PPX1 * c.dpi + c.PPX2 * c.dpi ** 2)
+            * c.LKX)
+
+
 def _fx0(m, c, kappa, Fz, gamma, dfz):
     kx = kappa + (c.PHX1 + c.PHX2 * dfz) * c.LHX
     gx = gamma * c.LGAX
     Cx = c.PCX1 * c.LCX
-    Dx = (c.PDX1 + c.PDX2 * dfz) * (1.0 - c.PDX3 * gx * gx) * c.LMUX * Fz
+    Dx = ((c.PDX1 + c.PDX2 * dfz) * (1.0 + c.PPX3 * c.dpi + c.PPX4 * c.dpi ** 2) * (1.0 - c.PDX3 * gx * gx)
+          * c.LMUX * Fz)
     Ex = m.minimum((c.PEX1 + c.PEX2 * dfz + c.PEX3 * dfz * dfz) * (1.0 - c.PEX4 * m.sign(kx)) * c.LEX, 1.0)
-    Kx = Fz * (c.PKX1 + c.PKX2 * dfz) * m.exp(c.PKX3 * dfz) * c.LKX
-    SVx = Fz * (c.PVX1 + c.PVX2 * dfz) * c.LVX * c.LMUX
+    Kx = _kx(m, c, Fz, dfz)
+    SVx = Fz * (c.PVX1 + c.PVX2 * dfz) * c.LVX * c.LMUXp
     return _mf_sin(m, Kx / (Cx * Dx), Cx, Dx, Ex, kx) + SVx, Kx
 
 
 def _ky(m, c, Fz, gy):
-    return c.PKY1 * c.Fz0p * m.sin(2.0 * m.atan(Fz / (c.PKY2 * c.Fz0p))) * (1.0 - c.PKY3 * m.abs(gy)) * c.LKY
+    """Cornering stiffness; PKY4 = 2, PKY5 = PPY1 = PPY2 = 0 give the PAC2002 form."""
+    load = Fz / ((c.PKY2 + c.PKY5 * gy * gy) * (1.0 + c.PPY2 * c.dpi) * c.Fz0p)
+    return (c.PKY1 * c.Fz0p * (1.0 + c.PPY1 * c.dpi) * m.sin(c.PKY4 * m.atan(load))
+            * (1.0 - c.PKY3 * m.abs(gy)) * c.LKY)
 
 
 def _fy0(m, c, alpha, Fz, gamma, dfz):
     """Fy0 and the intermediates the combined and Mz equations reuse: (Ky, By, Cy, muy, SHy, SVy)."""
     gy = gamma * c.LGAY
-    SHy = (c.PHY1 + c.PHY2 * dfz) * c.LHY + c.PHY3 * gy
+    Ky = _ky(m, c, Fz, gy)
+    if c.MF6:
+        # MF 6.x: the camber shift follows from the camber stiffness Kyg0 and the camber-induced SVyg
+        SVyg = Fz * (c.PVY3 + c.PVY4 * dfz) * gy * c.LKYC * c.LMUYp
+        Kyg0 = Fz * (c.PKY6 + c.PKY7 * dfz) * (1.0 + c.PPY5 * c.dpi) * c.LKYC
+        SHy = (c.PHY1 + c.PHY2 * dfz) * c.LHY + (Kyg0 * gy - SVyg) / Ky
+        SVy = Fz * (c.PVY1 + c.PVY2 * dfz) * c.LVY * c.LMUYp + SVyg
+    else:
+        SHy = (c.PHY1 + c.PHY2 * dfz) * c.LHY + c.PHY3 * gy
+        SVy = Fz * ((c.PVY1 + c.PVY2 * dfz) * c.LVY + (c.PVY3 + c.PVY4 * dfz) * gy) * c.LMUY
     ay = alpha + SHy
     Cy = c.PCY1 * c.LCY
-    muy = (c.PDY1 + c.PDY2 * dfz) * (1.0 - c.PDY3 * gy * gy) * c.LMUY
+    muy = (c.PDY1 + c.PDY2 * dfz) * (1.0 + c.PPY3 * c.dpi + c.PPY4 * c.dpi ** 2) * (1.0 - c.PDY3 * gy * gy) * c.LMUY
     Dy = muy * Fz
-    Ey = m.minimum((c.PEY1 + c.PEY2 * dfz) * (1.0 - (c.PEY3 + c.PEY4 * gy) * m.sign(ay)) * c.LEY, 1.0)
-    Ky = _ky(m, c, Fz, gy)
+    Ey = m.minimum((c.PEY1 + c.PEY2 * dfz) * (1.0 + c.PEY5 * gy * gy - (c.PEY3 + c.PEY4 * gy) * m.sign(ay))
+                   * c.LEY, 1.0)
     By = Ky / (Cy * Dy)
-    SVy = Fz * ((c.PVY1 + c.PVY2 * dfz) * c.LVY + (c.PVY3 + c.PVY4 * dfz) * gy) * c.LMUY
     return _mf_sin(m, By, Cy, Dy, Ey, ay) + SVy, (Ky, By, Cy, muy, SHy, SVy)
 
 
-def _gxa(m, c, kappa, alpha, dfz):
-    Bxa = c.RBX1 * m.cos(m.atan(c.RBX2 * kappa)) * c.LXAL
+def _gxa(m, c, kappa, alpha, gamma, dfz):
+    Bxa = (c.RBX1 + c.RBX3 * gamma * gamma) * m.cos(m.atan(c.RBX2 * kappa)) * c.LXAL
     Exa = m.minimum(c.REX1 + c.REX2 * dfz, 1.0)
     return _mf_cos(m, Bxa, c.RCX1, Exa, alpha + c.RHX1) / _mf_cos(m, Bxa, c.RCX1, Exa, c.RHX1)
 
 
 def _gyk_svyk(m, c, kappa, alpha, gamma, Fz, dfz, muy):
-    Byk = c.RBY1 * m.cos(m.atan(c.RBY2 * (alpha - c.RBY3))) * c.LYKA
+    Byk = (c.RBY1 + c.RBY4 * gamma * gamma) * m.cos(m.atan(c.RBY2 * (alpha - c.RBY3))) * c.LYKA
     Eyk = m.minimum(c.REY1 + c.REY2 * dfz, 1.0)
     SHyk = c.RHY1 + c.RHY2 * dfz
     Gyk = _mf_cos(m, Byk, c.RCY1, Eyk, kappa + SHyk) / _mf_cos(m, Byk, c.RCY1, Eyk, SHyk)
@@ -219,12 +292,14 @@ def _mz(m, c, kappa, alpha, gamma, Fz, dfz, Fx, Fy, Fy_prime, Kx, lateral):
     Bt = ((c.QBZ1 + c.QBZ2 * dfz + c.QBZ3 * dfz * dfz) * (1.0 + c.QBZ4 * gz + c.QBZ5 * m.abs(gz))
           * c.LKY / c.LMUY)
     Ct = c.QCZ1
-    Dt = Fz * (c.QDZ1 + c.QDZ2 * dfz) * (1.0 + c.QDZ3 * gz + c.QDZ4 * gz * gz) * (c.R0 / c.Fz0p) * c.LTR
+    Dt = (Fz * (c.QDZ1 + c.QDZ2 * dfz) * (1.0 - c.PPZ1 * c.dpi) * (1.0 + c.QDZ3 * gz + c.QDZ4 * gz * gz)
+          * (c.R0 / c.Fz0p) * c.LTR)
     Et = m.minimum((c.QEZ1 + c.QEZ2 * dfz + c.QEZ3 * dfz * dfz)
                    * (1.0 + (c.QEZ4 + c.QEZ5 * gz) * (2.0 / math.pi) * m.atan(Bt * Ct * at)), 1.0)
     ar = alpha + SHy + SVy / Ky
     Br = c.QBZ9 * c.LKY / c.LMUY + c.QBZ10 * By * Cy
-    Dr = Fz * ((c.QDZ6 + c.QDZ7 * dfz) * c.LRES + (c.QDZ8 + c.QDZ9 * dfz) * gz) * c.R0 * c.LMUY
+    camber = ((c.QDZ8 + c.QDZ9 * dfz) * (1.0 + c.PPZ2 * c.dpi) + (c.QDZ10 + c.QDZ11 * dfz) * m.abs(gz)) * gz
+    Dr = Fz * ((c.QDZ6 + c.QDZ7 * dfz) * c.LRES + camber * c.LKZC) * c.R0 * c.LMUY
     k2 = (Kx / Ky * kappa) ** 2
     # the sgn(alpha) factor of alpha_eq is left off: t and Mzr are even in alpha_eq (Et uses alpha_t)
     at_eq = m.atan(m.sqrt(m.tan(at) ** 2 + k2))
@@ -246,11 +321,18 @@ def _combined(m, c, kappa, alpha, gamma, Fz):
     dfz = (Fz - c.Fz0p) / c.Fz0p
     Fx0, Kx = _fx0(m, c, kappa, Fz, gamma, dfz)
     Fy0, lateral = _fy0(m, c, alpha, Fz, gamma, dfz)
-    Fx = _gxa(m, c, kappa, alpha, dfz) * Fx0
+    Fx = _gxa(m, c, kappa, alpha, gamma, dfz) * Fx0
     Gyk, SVyk = _gyk_svyk(m, c, kappa, alpha, gamma, Fz, dfz, lateral[3])
     Fy_prime = Gyk * Fy0
     Fy = Fy_prime + SVyk
-    return Fx, Fy, _mz(m, c, kappa, alpha, gamma, Fz, dfz, Fx, Fy, Fy_prime, Kx, lateral)
+    return Fx, Fy, _mz(m, c, kappa, alpha, gamma, Fz, dfz, Fx, Fy, Gyk * _trail_force(m, c, alpha, Fz, gamma, dfz, Fy0),
+                       Kx, lateral)
+
+
+def _trail_force(m, c, alpha, Fz, gamma, dfz, Fy0):
+    """The pure side force the pneumatic trail multiplies: Fy0 itself (PAC2002); for MF 6.x Fy0 at zero
+    camber (eq. 4.E32 of Pacejka 2012, Mz0' = -t Fy0(gamma = 0), kept under combined slip as MFeval does)."""
+    return _fy0(m, c, alpha, Fz, 0.0 * gamma, dfz)[0] if c.MF6 else Fy0
 
 
 def _moments(m, c, Fx, Fy, gamma, Fz, Vx):
@@ -264,10 +346,22 @@ def _moments(m, c, Fx, Fy, gamma, Fz, Vx):
 
 def _sigmas(m, c, Fz, gamma):
     dfz = (Fz - c.Fz0p) / c.Fz0p
+    if c.MF6 and c.LONGITUDINAL_STIFFNESS > 0.0 and c.LATERAL_STIFFNESS > 0.0:
+        # MF 6.x: relaxation length = slip stiffness / carcass stiffness (the thesis's sigma = CFkappa/CFx)
+        cfx = (c.LONGITUDINAL_STIFFNESS * (1.0 + c.PCFX1 * dfz + c.PCFX2 * dfz * dfz)
+               * (1.0 + c.PCFX3 * c.dpi))
+        cfy = c.LATERAL_STIFFNESS * (1.0 + c.PCFY1 * dfz + c.PCFY2 * dfz * dfz) * (1.0 + c.PCFY3 * c.dpi)
+        sk = _kx(m, c, Fz, dfz) / cfx * c.LSGKP
+        sa = m.abs(_ky(m, c, Fz, gamma * c.LGAY)) / cfy * c.LSGAL
+        return _floor(m, sk, sa)
     # R0/FNOMIN, not R0/Fz0': so the MF-Tyre 5.2 equation manual normalises sigma_kappa
     sk = Fz * (c.PTX1 + c.PTX2 * dfz) * m.exp(-c.PTX3 * dfz) * (c.R0 / c.FNOMIN) * c.LSGKP
     sa = (c.PTY1 * m.sin(2.0 * m.atan(Fz / (c.PTY2 * c.Fz0p))) * (1.0 - c.PKY3 * m.abs(gamma * c.LGAY))
           * c.R0 * c.LFZO * c.LSGAL)
+    return _floor(m, sk, sa)
+
+
+def _floor(m, sk, sa):
     floor = SIGMA_FLOOR_M
     if m is _MATH:
         return max(sk, floor), max(sa, floor)
@@ -368,7 +462,8 @@ class MagicFormulaTyre:
         Fy0, lateral = _fy0(m, c, slip, Fz, gamma, dfz)
         if which == "y":
             return Fy0
-        return _mz(m, c, 0.0, slip, gamma, Fz, dfz, 0.0, Fy0, Fy0, 0.0, lateral)
+        return _mz(m, c, 0.0, slip, gamma, Fz, dfz, 0.0, Fy0, _trail_force(m, c, slip, Fz, gamma, dfz, Fy0), 0.0,
+                   lateral)
 
     def fx_pure(self, kappa, Fz, gamma=0.0):
         """Pure longitudinal force Fx0(kappa, Fz, gamma) [N] (alpha = 0); scalars or arrays, Fz > 0."""
@@ -386,8 +481,7 @@ class MagicFormulaTyre:
         """Kx = dFx0/dkappa at kappa_x = 0 [N]."""
         c = self.coefficients
         m = _MATH if _is_scalar(Fz) else _NP
-        dfz = (Fz - c.Fz0p) / c.Fz0p
-        return Fz * (c.PKX1 + c.PKX2 * dfz) * m.exp(c.PKX3 * dfz) * c.LKX
+        return _kx(m, c, Fz, (Fz - c.Fz0p) / c.Fz0p)
 
     def cornering_stiffness(self, Fz, gamma=0.0):
         """Ky = dFy0/dalpha at alpha_y = 0 [N/rad] (negative: ISO signs; |Ky| is even in camber)."""

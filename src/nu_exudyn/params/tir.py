@@ -16,7 +16,10 @@ Units: the ``[UNITS]`` section (LENGTH, FORCE, ANGLE, MASS, TIME) states the uni
 entries, which are converted to SI on reading (list in ``_DIMENSIONS``). The Magic Formula coefficients
 (P.., Q.., R.., S.., scale factors L..) are dimensionless by definition of the formulae (angles in
 radians, loads relative to FNOMIN, lengths relative to UNLOADED_RADIUS) and are taken as written, as
-MF-Tyre does. Table rows are kept as written (``[SHAPE]`` is dimensionless).
+MF-Tyre does. Table rows are kept as written (``[SHAPE]`` is dimensionless). MF 6.1/6.2 files
+(FITTYP 61/62) read the same way; their extra dimensional entries -- inflation pressures (force/length^2),
+the carcass stiffnesses of ``[STRUCTURAL]``, the belt mass, gravity and the ``FREQ_*`` frequencies -- are
+in ``_DIMENSIONS`` too, so that a file written in mm / kN / kg comes out SI.
 """
 from dataclasses import dataclass
 import hashlib
@@ -57,6 +60,13 @@ _DIMENSIONS = {
     "CAMMIN": (0, 0, 1, 0, 0), "CAMMAX": (0, 0, 1, 0, 0),
     "MBELT": (0, 0, 0, 1, 0), "MASS": (0, 0, 0, 1, 0),
     "IXX": (2, 0, 0, 1, 0), "IYY": (2, 0, 0, 1, 0), "BELT_IXX": (2, 0, 0, 1, 0), "BELT_IYY": (2, 0, 0, 1, 0),
+    # MF 6.1/6.2 entries: pressures, carcass (structural) stiffnesses, belt mass, gravity, frequencies
+    "INFLPRES": (-2, 1, 0, 0, 0), "NOMPRES": (-2, 1, 0, 0, 0), "PRESMIN": (-2, 1, 0, 0, 0),
+    "PRESMAX": (-2, 1, 0, 0, 0),
+    "LONGITUDINAL_STIFFNESS": (-1, 1, 0, 0, 0), "LATERAL_STIFFNESS": (-1, 1, 0, 0, 0),
+    "YAW_STIFFNESS": (1, 1, -1, 0, 0), "BELT_MASS": (0, 0, 0, 1, 0), "GRAVITY": (1, 0, 0, 0, -2),
+    "FREQ_LONG": (0, 0, 0, 0, -1), "FREQ_LAT": (0, 0, 0, 0, -1), "FREQ_YAW": (0, 0, 0, 0, -1),
+    "FREQ_WINDUP": (0, 0, 0, 0, -1), "BOTTOM_TRNSF": (1, 0, 0, 0, 0), "ELLIPS_MAX_STEP": (1, 0, 0, 0, 0),
 }
 _UNIT_ORDER = ("LENGTH", "FORCE", "ANGLE", "MASS", "TIME")
 
@@ -119,18 +129,20 @@ def load_tir(path) -> TirParams:
         raise InputError(path, None, "file not found") from None
     except (UnicodeDecodeError, IsADirectoryError) as exc:
         raise InputError(path, None, f"not a readable text file ({exc.__class__.__name__})") from None
-    raw_numbers, strings, sections, tables = _parse(path, text)
-    units = _read_units(path, strings, sections)
+    raw_numbers, strings, sections, tables, unit_entries = _parse(path, text)
+    units = _read_units(path, unit_entries, sections)
     numbers = {k: _to_si(units, k, v) for k, v in raw_numbers.items()}
     digest = hashlib.sha256(text.encode("utf-8")).hexdigest()[:16]
     return TirParams(source_file=str(path), numbers=MappingProxyType(numbers),
                      strings=MappingProxyType(strings), sections=MappingProxyType(sections),
                      tables=MappingProxyType(tables),
-                     units=MappingProxyType({k: strings[k] for k in _UNIT_ORDER}), content_hash=digest)
+                     units=MappingProxyType({k: unit_entries[k] for k in _UNIT_ORDER}), content_hash=digest)
 
 
 def _parse(path, text):
     numbers, strings, sections, tables = {}, {}, {}, {}
+    # [UNITS] has its own names: MF 6.x files have MASS there (a unit) and in [INERTIA] (a number)
+    unit_entries = {}
     section = None
     table_cols = None
     table_rows = []
@@ -171,13 +183,17 @@ def _parse(path, text):
         if not m:
             raise InputError(path, where, f"malformed line in [{section}]: {line!r}")
         key = m.group(1).upper()
-        if key in numbers or key in strings:
+        seen = key in unit_entries if section == "UNITS" else key in numbers or key in strings
+        if seen:
             raise InputError(path, key, f"{where}: key appears twice")
         value = _value(path, key, m.group(2))
-        (strings if isinstance(value, str) else numbers)[key] = value
+        if section == "UNITS":
+            unit_entries[key] = value
+        else:
+            (strings if isinstance(value, str) else numbers)[key] = value
         sections[section] = sections[section] + (key,)
     close_table()
-    return numbers, strings, sections, tables
+    return numbers, strings, sections, tables, unit_entries
 
 
 def _value(path, key, text):
@@ -225,7 +241,7 @@ def _read_units(path, strings, sections):
     for name in _UNIT_ORDER:
         if name not in sections["UNITS"]:
             raise InputError(path, name, "missing in [UNITS] (a quoted unit name)")
-        if name not in strings:
+        if not isinstance(strings.get(name), str):
             raise InputError(path, name, "unit must be a quoted name, e.g. 'meter'")
         unit = strings[name].strip().upper()
         if unit not in _UNIT_FACTORS[name]:
