@@ -1,4 +1,5 @@
-"""Steady-state Magic Formula tyre, PAC2002 (MF-Tyre 5.2 family), with first-order slip relaxation.
+"""Steady-state Magic Formula tyre, PAC2002 (MF-Tyre 5.2 family) and MF 6.1 / 6.2, with first-order slip
+relaxation.
 
 Pure functions of the slips, the load and the camber, read from a ``.tir`` property file
 (:func:`nu_exudyn.params.tir.load_tir`); no Exudyn, no plotting. :class:`MagicFormulaTyre` is the front
@@ -45,9 +46,40 @@ MF-Tyre 5.2 form of ADAMS PAC2002; Fz0' = FNOMIN*LFZO, dfz = (Fz - Fz0')/Fz0')
 * Inputs are limited to the file's valid ranges (KPUMIN/KPUMAX, ALPMIN/ALPMAX, CAMMIN/CAMMAX, Fz <= FZMAX),
   as MF-Tyre does; absent ranges do not limit.
 
+MF 6.1 / MF 6.2 (files with FITTYP = 61 or 62, whatever their PROPERTY_FILE_FORMAT says, e.g. 'USER')
+------------------------------------------------------------------------------------------------------
+The same functions evaluate them, with the MF 6.1 terms (Pacejka 2012, eqs. 4.E1-4.E47, 4.E60-4.E78)
+whose defaults make them vanish for a PAC2002 file (so PAC2002 results are bit-identical):
+
+* inflation pressure dpi = (INFLPRES - NOMPRES)/NOMPRES (0 when either is absent): PPX1-PPX4 in Kx and
+  mux, PPY1-PPY5 in Ky, muy and the camber stiffness, PPZ1 in the trail, PPZ2 in the residual torque;
+* Ky = PKY1 Fz0' (1 + PPY1 dpi)(1 - PKY3 |gamma|) sin(PKY4 atan(Fz/((PKY2 + PKY5 gamma^2)(1 + PPY2 dpi) Fz0')))
+  LKY (PKY4 = 2, PKY5 = 0 is PAC2002's);
+* the camber shift from the camber stiffness: Kyg0 = Fz (PKY6 + PKY7 dfz)(1 + PPY5 dpi) LKYC,
+  SVyg = Fz (PVY3 + PVY4 dfz) gamma LKYC LMUY', SHy = (PHY1 + PHY2 dfz) LHY + (Kyg0 gamma - SVyg)/Ky,
+  SVy = Fz (PVY1 + PVY2 dfz) LVY LMUY' + SVyg (instead of PAC2002's PHY3 and LGAY); LMU' = 10 LMU/(1 + 9 LMU);
+* Ey with PEY5 gamma^2; Dr with ((QDZ8 + QDZ9 dfz)(1 + PPZ2 dpi) + (QDZ10 + QDZ11 dfz)|gamma|) gamma LKZC;
+  combined slip with RBX3 gamma^2 and RBY4 gamma^2 in Bxa and Byk;
+* the trail multiplies the side force at zero camber, Mz' = -t Fy0(alpha, gamma = 0) Gyk (4.E32, 4.E74);
+* relaxation lengths sigma_kappa = Kx/CFx and sigma_alpha = |Ky|/CFy with the carcass stiffnesses of
+  [STRUCTURAL], CFx = LONGITUDINAL_STIFFNESS (1 + PCFX1 dfz + PCFX2 dfz^2)(1 + PCFX3 dpi) (CFy alike with
+  PCFY1-3), scaled by LSGKP/LSGAL; a file without them uses the PTX/PTY form above.
+
+Where the book and the TNO solver differ, this follows the solver as MFeval (M. Marco Gutierrez; its
+Julia port matheusft/MFeval_julia documents each departure) reproduces it: Bt keeps (1 + QBZ4 gamma +
+QBZ5 |gamma|) (no QBZ6), Dt keeps (1 + QDZ3 gamma + QDZ4 gamma^2), and the equivalent slip angles keep
+the atan(sqrt(tan^2 + ...)) form -- i.e. the PAC2002 forms above. MF 6.2 files (FITTYP 62) are evaluated
+with the same steady-state equations: the MF 6.2 changes are outside Fx/Fy/Mz (loaded and effective
+rolling radius, contact model), as MFeval also treats them. Not checked against published outputs of a
+real MF 6.x file (none with reference numbers was available): the tests write the MF 6.1 equations out
+independently and check the limits (zero slip, peak = mu Fz, BCD = cornering stiffness, dFy/dgamma = Kyg0).
+MF 6.x left out: turn slip (all zeta = 1), speed-dependent friction (LMUV != 0 is refused), the
+low-speed epsilons (Ky = 0 divides), the MF 6.x Mx/My extensions (QSX4-QSX14, QSY5-QSY8), the LFZO
+factor MFeval applies to the trail under combined slip.
+
 Left out
 --------
-* Turn slip, inflation-pressure terms (MF 6.1), the MF 6.1 Mx/My extensions, gyroscopic torque
+* Turn slip, the MF 6.1 Mx/My extensions, gyroscopic torque
   (QTZ1, MBELT), the vertical model (the rigid-ring/single-point builders own Fz), effective rolling
   radius (BREFF, DREFF, FREFF), contact-patch enveloping, USE_MODE switching (always combined slip),
   the low-speed damping of VXLOW, reverse running (Vx < 0: slips and forces are not mirrored).

@@ -22,6 +22,7 @@ likely slip:
    ``_deg``                  0 .. 360 deg            (a ``_deg`` key holding radians is not detectable)
    ``_kmh``                  0 .. 400 km/h           road vehicles
    ``_mps``                  0 .. 400/3.6 m/s        road vehicles
+   ``_mps2``                 0 .. 200 m/s^2          20 g (gravity in cm/s^2 would be 981)
    ========================  =====================  ==============================================
 
 2. **Tyre rules** (:func:`check_tyre`, called by :func:`nu_exudyn.params.tyre.load_tyre`):
@@ -45,7 +46,7 @@ from ..errors import InputError
 BANDS = {
     "kg": (1e-3, 1e5), "kgm2": (1e-6, 1e6), "N_per_m": (1.0, 1e10), "Nm_per_rad": (1e-3, 1e9),
     "Ns_per_m": (0.0, 1e7), "Nms_per_rad": (0.0, 1e7), "rad": (0.0, 2.0 * math.pi), "deg": (0.0, 360.0),
-    "kmh": (0.0, 400.0), "mps": (0.0, 400.0 / 3.6),
+    "kmh": (0.0, 400.0), "mps": (0.0, 400.0 / 3.6), "mps2": (0.0, 200.0),
 }
 _HINTS = {
     "rad": "an angle in a _rad key above 2 pi: degrees written for radians?",
@@ -53,7 +54,7 @@ _HINTS = {
     "mps": "above any road vehicle (400 km/h): km/h written for m/s?",
 }
 # longest suffix first, so that _Nms_per_rad is not read as _rad; "_per_rad"/"_per_deg" rates are not angles
-_SUFFIX = re.compile(r"_(Nms_per_rad|Nm_per_rad|Ns_per_m|N_per_m|kgm2|kg|kmh|mps|rad|deg)$")
+_SUFFIX = re.compile(r"_(Nms_per_rad|Nm_per_rad|Ns_per_m|N_per_m|kgm2|kg|kmh|mps2|mps|rad|deg)$")
 _RATE = re.compile(r"_per_(rad|deg)$")
 
 

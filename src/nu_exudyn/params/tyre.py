@@ -121,8 +121,12 @@ def load_tyre(name_or_path="bias_ply") -> TyreParams:
     """Load a tyre set by name (``vehicle/tyres/NAME.toml``) or by path (a ``.toml`` or a ``.tir``)."""
     path = resolve_tyre_path(name_or_path)
     if path.suffix == ".tir":
-        return _assemble(path, tyre_values_from_tir(path, need_inertia=True), f"from {path.name}",
-                         None, path.read_bytes())
+        values = tyre_values_from_tir(path, need_inertia=True)
+        try:
+            return _assemble(path, values, f"from {path.name}", None, path.read_bytes())
+        except InputError as exc:
+            # name the file's own entry beside the thesis parameter it maps to
+            raise InputError(path, f"{_TIR_KEYS.get(exc.field, exc.field)} (as {exc.field})", exc.message) from None
     raw = read_toml(path)
     for top in raw:
         if top not in _TOP_KEYS:
@@ -218,11 +222,15 @@ def tyre_values_from_tir(path, need_inertia=False) -> dict:
                              "base_tir = '<this file>' and Iw_nonuniformity_kgm2 / Iw_axle_height_kgm2 in [values]")
         out["Iw_nonuniformity_kgm2"] = out["Iw_axle_height_kgm2"] = tir.number("IYY")
     for key, value in out.items():
-        if key in ("CFza_N_per_m", "rc_m") or value is None:
-            continue
-        if not math.isfinite(value) or value <= 0.0 and key not in ("Fr0_N", "Ar", "eta"):
-            raise InputError(tir.source_file, key, f"maps to {value!r} (see tyre_values_from_tir)")
+        if value is not None and not math.isfinite(value):
+            raise InputError(tir.source_file, _TIR_KEYS.get(key, key), f"maps to {key} = {value!r}")
     return out
+
+
+# the .tir entry each mapped value comes from, to name it in an error about a .tir loaded directly
+_TIR_KEYS = {"Fz0_N": "FNOMIN", "rf0_m": "UNLOADED_RADIUS", "CFz_N_per_m": "VERTICAL_STIFFNESS",
+             "CFkappa_N": "PKX1", "CFx_N_per_m": "LONGITUDINAL_STIFFNESS", "re0_m": "DREFF", "eta": "BREFF",
+             "Iw_nonuniformity_kgm2": "IYY", "Iw_axle_height_kgm2": "IYY"}
 
 
 def _load_ring(path, block, values):

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 from ..errors import InputError
 from ..models.nonuniformity import Nonuniformity
-from ..params.tyre import resolve_tyre_path
+from ..params.tyre import tyre_files
 
 
 def _grid(start, stop, step):
@@ -64,7 +64,7 @@ class Study:
         ``tyre`` is the override the runner was given. A study that reads more (vehicle data, a
         measured profile) must list those files here too, or editing them would not rerun it.
         """
-        files = [resolve_tyre_path(tyre or self.tyre)]
+        files = list(tyre_files(tyre or self.tyre))      # a TOML and the .tir it is based on
         if self.nonuniformity_names:
             from ..params.nonuniformity_data import catalogue, catalogue_dir
             files.append(catalogue_dir() / "catalogue.toml")
