@@ -137,12 +137,17 @@ def test_scaled_friction_enters_the_vertical_shift_as_lambda_prime(tmp_path):
     assert tyre.fx_pure(0.02, 4500.0, 0.02) == pytest.approx(Fx0, rel=1e-12)
 
 
-def test_limits_zero_slip_peak_and_slope(tmp_path):
+def _centred(tmp_path, Fz):
+    """The fixture without shifts, its numbers, Fz0', dfz and dpi at load Fz."""
     tyre = tyre_of(tmp_path, set_entries(MF61_TEXT, **CENTRED))
     p = dict(tyre.tir.numbers)
-    Fz = 5000.0
     Fz0 = p["FNOMIN"] * p["LFZO"]
-    dfz, dpi = (Fz - Fz0) / Fz0, (p["INFLPRES"] - p["NOMPRES"]) / p["NOMPRES"]
+    return tyre, p, Fz0, (Fz - Fz0) / Fz0, (p["INFLPRES"] - p["NOMPRES"]) / p["NOMPRES"]
+
+
+def test_limits_zero_slip_peak_and_slope(tmp_path):
+    Fz = 5000.0
+    tyre, p, Fz0, dfz, dpi = _centred(tmp_path, Fz)
     assert tyre.fx_pure(0.0, Fz, 0.0) == 0.0 and tyre.fy_pure(0.0, Fz, 0.0) == 0.0
     # the peak of D sin(C atan(.)) is D = mu Fz (C > 1, E <= 1)
     mux = (p["PDX1"] + p["PDX2"] * dfz) * (1 + p["PPX3"] * dpi + p["PPX4"] * dpi ** 2)
@@ -159,11 +164,8 @@ def test_limits_zero_slip_peak_and_slope(tmp_path):
 
 def test_camber_slope_is_the_camber_stiffness(tmp_path):
     # MF 6.1 builds SHy so that dFy/dgamma at zero slip is Kyg0 whatever PVY3/PVY4 are
-    tyre = tyre_of(tmp_path, set_entries(MF61_TEXT, **CENTRED))
-    p = dict(tyre.tir.numbers)
     Fz = 4200.0
-    Fz0 = p["FNOMIN"] * p["LFZO"]
-    dfz, dpi = (Fz - Fz0) / Fz0, (p["INFLPRES"] - p["NOMPRES"]) / p["NOMPRES"]
+    tyre, p, _, dfz, dpi = _centred(tmp_path, Fz)
     kyg0 = Fz * (p["PKY6"] + p["PKY7"] * dfz) * (1 + p["PPY5"] * dpi)
     h = 1e-7
     slope = (tyre.fy_pure(0.0, Fz, h) - tyre.fy_pure(0.0, Fz, -h)) / (2 * h)
