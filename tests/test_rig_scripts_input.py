@@ -57,3 +57,17 @@ def test_a_good_operating_point_still_runs(tmp_path):
                 "--plot", str(tmp_path / "p.png"), cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
     assert "peak-to-peak" in proc.stdout and "nan" not in proc.stdout
+
+
+def test_a_study_with_a_slipped_tyre_file_stops_before_simulating(tmp_path):
+    # the same file made a 10-point --quick study run for more than 10 minutes
+    bad = tmp_path / "slipped.toml"
+    bad.write_text(GOOD_TYRE.replace("CFz_N_per_m = 190000.0", "CFz_N_per_m = 190"))
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "MPLBACKEND": "Agg"}
+    proc = subprocess.run([sys.executable, "-m", "nu_exudyn.cli", "study", "fixed-axle-runout", "--quick",
+                           "--no-cache", "--jobs", "1", "--tyre", str(bad), "--out", str(tmp_path / "out")],
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1 and str(bad) in lines[0] and "CFz_N_per_m" in lines[0], proc.stderr
+    assert not (tmp_path / "out" / "fixed-axle-runout" / "data.csv").exists()
