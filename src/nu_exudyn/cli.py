@@ -47,6 +47,9 @@ def _run_options(p):
                    help="simulate everything even if cached (the fresh results are stored)")
     p.add_argument("--cache-dir", type=Path, default=None,
                    help="result cache (default: $NU_EXUDYN_CACHE or .nu_cache/ beside --out)")
+    p.add_argument("--data-dir", type=Path, default=None, metavar="DIR",
+                   help="your own parameter sets (DIR/tyres/NAME.toml, ...), looked up before the package's "
+                   "(also $NU_EXUDYN_DATA)")
 
 
 def _report_options(p):
@@ -169,9 +172,10 @@ def build_parser():
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     from .pipeline.signals import Terminated, sigterm_raises
+    from .paths import using_data_dir
     run = next(c.run for c in COMMANDS if c.name == args.command)
     try:
-        with sigterm_raises():
+        with sigterm_raises(), using_data_dir(getattr(args, "data_dir", None)):
             return run(args)
     except InputError as exc:
         print(f"nu-report: error: {exc}", file=sys.stderr)

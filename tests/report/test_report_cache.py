@@ -88,3 +88,46 @@ def test_failed_points_are_not_cached(tmp_path, two_studies, monkeypatch):
     assert first[0].summary["failed_points"] == 1 and not first[0].failed
     _run(two_studies[:1], tmp_path)
     assert calls == ["t-bias", "t-bias"]
+
+
+def _entry_csv(tmp_path):
+    [csv] = (tmp_path / "cache").glob("*/*/data.csv")
+    return csv
+
+
+def test_cut_entry_is_discarded_said_once_and_recomputed(tmp_path, two_studies, simulations, capsys):
+    first = _run(two_studies[:1], tmp_path)[0].df
+    csv = _entry_csv(tmp_path)
+    raw = csv.read_bytes()
+    csv.write_bytes(raw[: len(raw) // 2])                 # a partial write / full disk
+    capsys.readouterr()
+    again = _run(two_studies[:1], tmp_path)[0]
+    err = capsys.readouterr().err
+    assert not again.cached and simulations == ["t-bias", "t-bias"]
+    pd.testing.assert_frame_equal(again.df, first, check_exact=True)   # the full table, not the cut one
+    assert len(again.df) == len(first) == 2
+    assert err.count("damaged") == 1 and "t-bias" in err and "discarded, recomputing" in err
+    assert _entry_csv(tmp_path).read_bytes() == raw       # stored afresh, whole
+    third = _run(two_studies[:1], tmp_path)[0]
+    assert third.cached and "damaged" not in capsys.readouterr().err
+
+
+def test_edited_entry_with_same_rows_is_not_served(tmp_path, two_studies, simulations, capsys):
+    first = _run(two_studies[:1], tmp_path)[0].df
+    csv = _entry_csv(tmp_path)
+    lines = csv.read_text().splitlines()
+    lines[1] = lines[1].replace("1", "7", 1)              # same row count, one digit changed
+    csv.write_text("\n".join(lines) + "\n")
+    again = _run(two_studies[:1], tmp_path)[0]
+    assert not again.cached and "checksum" in capsys.readouterr().err
+    pd.testing.assert_frame_equal(again.df, first, check_exact=True)
+
+
+def test_entry_records_rows_and_checksum(tmp_path, two_studies):
+    import hashlib
+    import json
+    _run(two_studies[:1], tmp_path)
+    csv = _entry_csv(tmp_path)
+    meta = json.loads((csv.parent / "meta.json").read_text())
+    assert meta["rows"] == len(pd.read_csv(csv)) == 2
+    assert meta["data_sha256"] == hashlib.sha256(csv.read_bytes()).hexdigest()

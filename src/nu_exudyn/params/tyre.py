@@ -9,7 +9,7 @@ from pathlib import Path
 import hashlib
 
 from ..errors import InputError
-from ..paths import vehicle_dir
+from ..paths import data_names, find_data
 from ._toml import read_toml, take_number, take_number_list
 
 
@@ -83,18 +83,14 @@ _VALUE_KEYS = {f.name for f in fields(TyreParams)} - _META
 
 
 def tyre_names() -> list[str]:
-    return sorted(p.stem for p in (vehicle_dir() / "tyres").glob("*.toml"))
+    return data_names("tyres", ".toml")
 
 
 def resolve_tyre_path(name_or_path) -> Path:
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
         return p
-    candidate = vehicle_dir() / "tyres" / f"{name_or_path}.toml"
-    if not candidate.exists():
-        raise InputError("tyre", name_or_path,
-                         f"unknown tyre set; known: {', '.join(tyre_names())}")
-    return candidate
+    return find_data("tyres", str(name_or_path), ".toml", "tyre")
 
 
 def load_tyre(name_or_path="bias_ply") -> TyreParams:

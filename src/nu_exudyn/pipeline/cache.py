@@ -4,16 +4,20 @@ The key hashes (as canonical JSON): the study value (its frozen-dataclass repr) 
 the tyre override, the contents of every file ``study.parameter_files()`` names, the package version and
 a hash of the package's source (all ``*.py`` except ``report/``, which only draws), the Exudyn, numpy and
 scipy versions, and the default solver settings. An entry is ``ROOT/kk/KEY/{data.csv,meta.json}``,
-written atomically, so a killed run never leaves a half entry. CSV + JSON: no pickle.
+written atomically, so a killed run never leaves a half entry; meta.json records the row count and the
+checksum of data.csv, so an entry damaged afterwards (a cut file, a full disk, a hand edit) is discarded
+and recomputed instead of served. CSV + JSON: no pickle.
 
 Default ROOT: ``.nu_cache/`` beside the output folder (``reports/`` -> ``./.nu_cache/``, git-ignored);
 ``NU_EXUDYN_CACHE`` or ``--cache-dir`` override it.
 """
 from functools import lru_cache
 import hashlib
+import io
 import json
 import os
 from pathlib import Path
+import shutil
 import sys
 
 import pandas as pd
@@ -73,19 +77,39 @@ def cache_key(study, quick: bool, tyre=None) -> tuple[str, dict]:
 
 
 class ResultCache:
-    def __init__(self, root: Path):
+    """Entries ``ROOT/kk/KEY/{data.csv,meta.json}``; meta.json records the table's row count and the
+    sha256 of data.csv's bytes, and :meth:`get` serves an entry only when both still match.
+
+    ``warn(line)``: how a discarded entry is said (default: one line on stderr)."""
+
+    def __init__(self, root: Path, warn=None):
         self.root = Path(root)
+        self.warn = warn or _to_stderr
 
     def _dir(self, key: str) -> Path:
         return self.root / key[:2] / key
 
     def get(self, key: str):
-        """(table, meta) of a stored entry, or None."""
+        """(table, meta) of a stored, intact entry, or None. A damaged entry (cut, edited, unreadable)
+        is removed and said once, so the caller recomputes and stores it afresh."""
         folder = self._dir(key)
+        if not folder.exists():
+            return None
+        meta = None
         try:
             meta = json.loads((folder / "meta.json").read_text())
-            df = pd.read_csv(folder / "data.csv", dtype={c: str for c in TEXT_COLUMNS})
-        except (OSError, ValueError):
+            raw = (folder / "data.csv").read_bytes()
+            problem = _damage(meta, raw)
+            if problem is None:
+                df = pd.read_csv(io.BytesIO(raw), dtype={c: str for c in TEXT_COLUMNS})
+                if len(df) != meta["rows"]:
+                    problem = f"{len(df)} rows, {meta['rows']} recorded"
+        except (OSError, ValueError, TypeError, KeyError) as exc:
+            problem = f"unreadable ({type(exc).__name__}: {exc})"
+        if problem is not None:
+            shutil.rmtree(folder, ignore_errors=True)
+            study = meta.get("study", "?") if isinstance(meta, dict) else "?"
+            self.warn(f"cache: entry {key[:12]} of study {study} is damaged ({problem}): discarded, recomputing")
             return None
         for col in TEXT_COLUMNS:
             if col in df:
@@ -95,4 +119,18 @@ class ResultCache:
     def put(self, key: str, df: pd.DataFrame, meta: dict):
         with atomic_dir(self._dir(key)) as tmp:
             df.to_csv(tmp / "data.csv", index=False)
-            write_json(tmp / "meta.json", {**meta, "key": key})
+            digest = hashlib.sha256((tmp / "data.csv").read_bytes()).hexdigest()
+            write_json(tmp / "meta.json", {**meta, "key": key, "rows": len(df), "data_sha256": digest})
+
+
+def _damage(meta: dict, raw: bytes):
+    """Why an entry's bytes do not match its record (None: they do)."""
+    if "data_sha256" not in meta or "rows" not in meta:
+        return "no checksum recorded"
+    if hashlib.sha256(raw).hexdigest() != meta["data_sha256"]:
+        return "data.csv checksum differs from the recorded one"
+    return None
+
+
+def _to_stderr(line: str):
+    print(line, file=sys.stderr, flush=True)
