@@ -3,13 +3,50 @@
 A failing point is recorded with its error, never fatal. ``jobs`` is a worker count (``None``: all
 cores) or a backend object with a ``map(fn, args, progress)`` method, e.g. :class:`DaskBackend`, so the
 study runners pass it through untouched.
+
+Local processes: one forked (spawned off Linux) process per point, at most ``jobs`` at a time, each with
+a wall-clock limit (``NU_EXUDYN_POINT_TIMEOUT_S``, default 600 s; 0 = none). A process per point, not a
+pool, because a pool cannot end one hung worker, and ending workers is what an interruption needs too:
+on SIGINT/SIGTERM (an exception in this process, see signals.py) every running point is terminated,
+then killed, before the exception goes on; a worker ignores SIGINT (the parent decides) and, on Linux,
+dies with its parent even if the parent is killed outright. Forking per point costs milliseconds
+beside points that take seconds. ``jobs=1`` runs in this process (tests count and patch in-process)
+with the same limit through SIGALRM, which lands as soon as the point runs Python again (every solver
+step with a Python user function).
 """
-from concurrent.futures import ProcessPoolExecutor
 import multiprocessing as mp
+from multiprocessing.connection import wait
 import os
+import signal
 import sys
+import threading
+import time
 
 from ..errors import InputError
+from .signals import uninterrupted
+
+DEFAULT_POINT_TIMEOUT_S = 600.0
+TIMEOUT_ENV = "NU_EXUDYN_POINT_TIMEOUT_S"
+GRACE_S = 2.0          # SIGTERM, then this long, then SIGKILL: well inside the 5 s an interruption may take
+
+
+def point_timeout_s() -> float | None:
+    """The per-point wall-clock limit in seconds (None: no limit), from ``NU_EXUDYN_POINT_TIMEOUT_S``."""
+    text = os.environ.get(TIMEOUT_ENV, "").strip()
+    if not text:
+        return DEFAULT_POINT_TIMEOUT_S
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(TIMEOUT_ENV, text, "expected seconds (a number; 0 for no limit)") from None
+    if not value >= 0 or value == float("inf"):
+        raise InputError(TIMEOUT_ENV, text, "expected finite seconds >= 0 (0 for no limit)")
+    return value or None
+
+
+def _timeout_row(limit_s: float) -> dict:
+    return {"status": "failed",
+            "error": f"timeout: the point ran over its {limit_s:g} s wall-clock limit ({TIMEOUT_ENV})"}
 
 
 def _guarded(fn, arg):
@@ -24,33 +61,125 @@ def default_jobs() -> int:
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
 
 
-def _serial(fn, args, progress):
+class _PointTimeout(Exception):
+    pass
+
+
+def _alarm(signum, frame):
+    raise _PointTimeout()
+
+
+def _serial(fn, args, progress, limit_s):
+    # SIGALRM works in the main thread only (a dask worker thread, a notebook kernel's helper thread:
+    # no limit there)
+    timed = limit_s is not None and threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGALRM, _alarm) if timed else None
     out = []
-    for a in args:
-        out.append(_guarded(fn, a))
-        if progress:
-            progress(len(out), len(args))
+    try:
+        for a in args:
+            if timed:
+                # re-armed every second after the limit, in case a solver swallows the first exception
+                signal.setitimer(signal.ITIMER_REAL, limit_s, 1.0)
+            started = time.monotonic()
+            try:
+                row = _guarded(fn, a)
+            except _PointTimeout:
+                row = _timeout_row(limit_s)
+            finally:
+                if timed:
+                    signal.setitimer(signal.ITIMER_REAL, 0)
+            if timed and row["status"] == "failed" and time.monotonic() - started >= limit_s:
+                row = _timeout_row(limit_s)      # whatever the solver made of the alarm, it was the limit
+            out.append(row)
+            if progress:
+                progress(len(out), len(args))
+    finally:
+        if timed:
+            signal.signal(signal.SIGALRM, old)
     return out
 
 
-def _processes(fn, args, jobs, progress):
-    out = [None] * len(args)
-    ctx = mp.get_context("fork" if sys.platform.startswith("linux") else "spawn")
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=ctx)
+def _die_with_parent(parent_pid: int):
+    """Linux: the kernel kills this worker when its parent dies, even by SIGKILL (no orphan ever)."""
+    if not sys.platform.startswith("linux"):
+        return
     try:
-        futures = [pool.submit(_guarded, fn, a) for a in args]
-        for i, f in enumerate(futures):
-            try:
-                out[i] = f.result()
-            except Exception as exc:  # noqa: BLE001 - a crashed worker is one failed point
-                out[i] = {"status": "failed", "error": f"worker: {exc}"}
-            if progress:
-                progress(i + 1, len(args))
-    except BaseException:
-        # interrupted (SIGTERM, Ctrl-C): drop queued points instead of finishing the whole grid
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    pool.shutdown(wait=True)
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)     # 1 = PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent_pid:   # the parent died before prctl took hold
+        os._exit(1)
+
+
+def _worker(fn, arg, conn, parent_pid):
+    signal.signal(signal.SIGINT, signal.SIG_IGN)      # Ctrl-C reaches the whole group: the parent decides
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)     # the parent's handler raises; here it must just end
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})   # a fork inside uninterrupted() blocks it
+    _die_with_parent(parent_pid)
+    conn.send(_guarded(fn, arg))
+    conn.close()
+
+
+def _end(procs):
+    """Terminate, wait up to GRACE_S, then kill whatever is left; reap all."""
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    deadline = time.monotonic() + GRACE_S
+    for p in procs:
+        p.join(max(0.0, deadline - time.monotonic()))
+    for p in procs:
+        if p.is_alive():
+            p.kill()
+            p.join()
+
+
+def _processes(fn, args, jobs, progress, limit_s):
+    ctx = mp.get_context("fork" if sys.platform.startswith("linux") else "spawn")
+    out = [None] * len(args)
+    queue = list(enumerate(args))
+    running = {}                        # read end of a point's pipe -> (index, process, deadline)
+    finished = 0
+    try:
+        while queue or running:
+            while queue and len(running) < jobs:
+                i, a = queue.pop(0)
+                recv, send = ctx.Pipe(duplex=False)
+                proc = ctx.Process(target=_worker, args=(fn, a, send, os.getpid()), daemon=True)
+                proc.start()
+                send.close()            # else recv never sees EOF when the worker dies
+                running[recv] = (i, proc, time.monotonic() + limit_s if limit_s else float("inf"))
+            next_deadline = min(d for _, _, d in running.values())
+            ready = wait(list(running), timeout=min(1.0, max(0.0, next_deadline - time.monotonic())))
+            now = time.monotonic()
+            for conn in list(running):
+                i, proc, deadline = running[conn]
+                if conn in ready:
+                    try:
+                        out[i] = conn.recv()
+                    except (EOFError, OSError):
+                        proc.join()
+                        out[i] = {"status": "failed",
+                                  "error": f"worker: the point's process ended (exit code {proc.exitcode}) "
+                                           "before returning"}
+                elif now > deadline:
+                    out[i] = _timeout_row(limit_s)
+                else:
+                    continue
+                del running[conn]
+                conn.close()
+                _end([proc])
+                finished += 1
+                if progress:
+                    progress(finished, len(args))
+    finally:
+        # normal end: nothing left; interrupted (SIGTERM, Ctrl-C) or failed: end every running point,
+        # a second Ctrl-C held back until they are gone
+        with uninterrupted():
+            _end([proc for _, proc, _ in running.values()])
+            for conn in running:
+                conn.close()
     return out
 
 
@@ -93,13 +222,15 @@ class DaskBackend:
 def map_points(fn, args, jobs=None, label: str = "", progress=None) -> list:
     """[fn(a) for a in args] with per-point error capture, in ``jobs`` processes (1: in this process).
 
-    ``jobs`` may also be a backend with ``.map`` (e.g. :class:`DaskBackend`). ``progress(done, total)``
-    is called as points finish.
+    ``jobs`` may also be a backend with ``.map`` (e.g. :class:`DaskBackend`; the per-point limit is the
+    local path's). ``progress(done, total)`` is called as points finish. A point over the wall-clock
+    limit (:func:`point_timeout_s`) is a ``failed`` row naming the limit; the others go on.
     """
     args = list(args)
     if hasattr(jobs, "map"):
         return jobs.map(fn, args, progress)
+    limit_s = point_timeout_s()
     jobs = default_jobs() if jobs is None else max(1, int(jobs))
     if jobs == 1 or len(args) < 2:
-        return _serial(fn, args, progress)
-    return _processes(fn, args, min(jobs, len(args)), progress)
+        return _serial(fn, args, progress, limit_s)
+    return _processes(fn, args, min(jobs, len(args)), progress, limit_s)
