@@ -1,8 +1,13 @@
-"""The dask.distributed path gives the same points as local processes (skipped without the extra)."""
-from functools import partial
+"""The dask.distributed path gives the same points and the same study table as local execution.
 
+dask is in the dev extra, so these run in the default test run (imported outright: a missing extra
+fails here instead of skipping the cluster path, as it did before). The clusters are in-process
+(processes=False), one worker thread, tiny grids: a few seconds."""
+import distributed
+import pandas as pd
 import pytest
 
+from nu_exudyn.cli import main
 from nu_exudyn.pipeline.executor import DaskBackend, map_points
 
 
@@ -12,17 +17,32 @@ def _square_or_fail(x):
     return {"y": x * x}
 
 
-def test_dask_backend_matches_local():
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
-                                  dashboard_address=None) as cluster:
-        backend = DaskBackend(cluster.scheduler_address)
-        try:
-            seen = []
-            remote = map_points(_square_or_fail, range(6), backend, progress=lambda d, t: seen.append((d, t)))
-        finally:
-            backend.close()
+@pytest.fixture
+def cluster():
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as c:
+        yield c
+
+
+def test_dask_backend_matches_local(cluster):
+    backend = DaskBackend(cluster.scheduler_address)
+    try:
+        seen = []
+        remote = map_points(_square_or_fail, range(6), backend, progress=lambda d, t: seen.append((d, t)))
+    finally:
+        backend.close()
     local = map_points(_square_or_fail, range(6), 2)
     assert remote == local
     assert remote[3]["status"] == "failed" and "three is bad" in remote[3]["error"]
     assert seen[-1] == (6, 6)
+
+
+def test_study_on_scheduler_equals_local_run(cluster, tmp_path):
+    """`nu-report study --scheduler` writes the table a local `--jobs 1` run writes."""
+    common = ["study", "fixed-axle-runout", "--quick", "--no-cache", "--cache-dir", str(tmp_path / "cache")]
+    assert main(common + ["--scheduler", cluster.scheduler_address, "--out", str(tmp_path / "remote")]) == 0
+    assert main(common + ["--jobs", "1", "--out", str(tmp_path / "local")]) == 0
+    remote = pd.read_csv(tmp_path / "remote" / "fixed-axle-runout" / "data.csv")
+    local = pd.read_csv(tmp_path / "local" / "fixed-axle-runout" / "data.csv")
+    assert len(local) == 10 and (local["status"] == "ok").all()
+    pd.testing.assert_frame_equal(remote, local, check_exact=False, rtol=1e-9)
