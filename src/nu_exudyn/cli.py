@@ -14,6 +14,7 @@ from typing import Callable
 from .errors import InputError
 
 EXIT_OK, EXIT_STUDY_FAILED, EXIT_USAGE = 0, 1, 2
+LIST_FIGURE_WIDTH = 32
 
 
 class _Parser(argparse.ArgumentParser):
@@ -65,8 +66,16 @@ def _list_args(p):
 
 def cmd_list(args) -> int:
     from .studies import STUDIES
+    import textwrap
+    w_name = max((len(s.name) for s in STUDIES.values()), default=0)
+    # columns as wide as their longest entry, but a long figure reference wraps inside its column
+    # (below the row) rather than pushing every title far right or out of line
+    w_fig = min(LIST_FIGURE_WIDTH, max((len(s.figure) for s in STUDIES.values()), default=0))
     for s in STUDIES.values():
-        print(f"{s.name:24s} {s.figure:18s} {s.title}")
+        fig = textwrap.wrap(s.figure, w_fig) or [""]
+        print(f"{s.name:{w_name}s}  {fig[0]:{w_fig}s}  {s.title}")
+        for more in fig[1:]:
+            print(f"{'':{w_name}s}  {more}")
     return EXIT_OK
 
 
@@ -163,6 +172,8 @@ def build_parser():
     p = _Parser(prog="nu-report", description="Tyre non-uniformity studies on Exudyn: reproduce the thesis, "
                 "write the report.", epilog="exit codes: 0 ok, 1 a study failed or the run was interrupted, "
                 "2 bad usage or input. 'nu-report COMMAND --help' for a command's options.")
+    from . import __version__
+    p.add_argument("--version", action="version", version=f"nu-report (nu_exudyn) {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
     for c in COMMANDS:
         c.add_arguments(sub.add_parser(c.name, help=c.help, description=c.help))

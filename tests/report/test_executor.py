@@ -69,6 +69,20 @@ def test_processes_equal_serial():
         {"status": "ok", "error": "", "y": x * x} for x in args]
 
 
+def _pid(x):
+    time.sleep(60 if x == 2 else 0.3)
+    return {"pid": os.getpid()}
+
+
+def test_workers_persist_across_points_and_a_hung_one_is_replaced(limit_1s):
+    """Per-process caches stay warm (two workers serve six points); the worker that hung is gone."""
+    rows = map_points(_pid, [0, 1, 3, 4, 5, 6], 2)
+    assert len({r["pid"] for r in rows}) == 2 and os.getpid() not in {r["pid"] for r in rows}
+    rows = map_points(_pid, range(12), 2)                # 9 x 0.3 s left after the hang: not one worker's 1 s
+    assert rows[2]["status"] == "failed" and all(r["status"] == "ok" for i, r in enumerate(rows) if i != 2)
+    assert len({r.get("pid") for r in rows} - {None}) == 3   # the two first workers, then the replacement
+
+
 # --- interruption, end to end ---------------------------------------------------------------------
 
 def _group_members(pgid: int) -> list[int]:

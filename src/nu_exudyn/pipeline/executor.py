@@ -4,15 +4,14 @@ A failing point is recorded with its error, never fatal. ``jobs`` is a worker co
 cores) or a backend object with a ``map(fn, args, progress)`` method, e.g. :class:`DaskBackend`, so the
 study runners pass it through untouched.
 
-Local processes: one forked (spawned off Linux) process per point, at most ``jobs`` at a time, each with
-a wall-clock limit (``NU_EXUDYN_POINT_TIMEOUT_S``, default 600 s; 0 = none). A process per point, not a
-pool, because a pool cannot end one hung worker, and ending workers is what an interruption needs too:
-on SIGINT/SIGTERM (an exception in this process, see signals.py) every running point is terminated,
-then killed, before the exception goes on; a worker ignores SIGINT (the parent decides) and, on Linux,
-dies with its parent even if the parent is killed outright. Forking per point costs milliseconds
-beside points that take seconds. ``jobs=1`` runs in this process (tests count and patch in-process)
-with the same limit through SIGALRM, which lands as soon as the point runs Python again (every solver
-step with a Python user function).
+Local processes: ``jobs`` forked (spawned off Linux) workers, each fed one point at a time over its own
+pipe, each point with a wall-clock limit (``NU_EXUDYN_POINT_TIMEOUT_S``, default 600 s; 0 = none). Not
+concurrent.futures' pool, because a pool cannot end one hung worker, nor its workers on demand, and that
+is what an interruption needs: on SIGINT/SIGTERM (an exception in this process, see signals.py) every
+worker is terminated, then killed, before the exception goes on; a worker ignores SIGINT (the parent
+decides) and, on Linux, dies with its parent even if the parent is killed outright. ``jobs=1`` runs in
+this process (tests count and patch in-process) with the same limit through SIGALRM, which lands as
+soon as the point runs Python again (every solver step with a Python user function).
 """
 import multiprocessing as mp
 from multiprocessing.connection import wait
@@ -112,13 +111,43 @@ def _die_with_parent(parent_pid: int):
         os._exit(1)
 
 
-def _worker(fn, arg, conn, parent_pid):
+def _worker_loop(fn, conn, parent_pid):
     signal.signal(signal.SIGINT, signal.SIG_IGN)      # Ctrl-C reaches the whole group: the parent decides
     signal.signal(signal.SIGTERM, signal.SIG_DFL)     # the parent's handler raises; here it must just end
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})   # a fork inside uninterrupted() blocks it
     _die_with_parent(parent_pid)
-    conn.send(_guarded(fn, arg))
-    conn.close()
+    while True:
+        try:
+            job = conn.recv()
+        except EOFError:
+            return
+        if job is None:
+            return
+        i, arg = job
+        conn.send((i, _guarded(fn, arg)))
+
+
+class _Worker:
+    """A long-lived worker process fed one point at a time over its own pipe: its per-process caches
+    (e.g. the full car's lru_cache'd preloads) stay warm from point to point, as in a pool, and yet one
+    hung point can be ended alone (a replacement worker takes the next point)."""
+
+    def __init__(self, ctx, fn):
+        self.conn, child = ctx.Pipe()
+        self.proc = ctx.Process(target=_worker_loop, args=(fn, child, os.getpid()), daemon=True)
+        self.proc.start()
+        child.close()                   # else the parent never sees EOF when the worker dies
+        self.index, self.deadline = None, float("inf")
+
+    def give(self, i, arg, limit_s):
+        self.conn.send((i, arg))
+        self.index = i
+        self.deadline = time.monotonic() + limit_s if limit_s else float("inf")
+
+    def crashed_row(self) -> dict:
+        self.proc.join(GRACE_S)
+        return {"status": "failed",
+                "error": f"worker: the point's process ended (exit code {self.proc.exitcode}) before returning"}
 
 
 def _end(procs):
@@ -135,51 +164,67 @@ def _end(procs):
             p.join()
 
 
+def _retire(workers):
+    """Normal end: each worker leaves its loop; one that does not within GRACE_S is ended."""
+    for w in workers:
+        try:
+            w.conn.send(None)
+        except OSError:
+            pass
+    deadline = time.monotonic() + GRACE_S
+    for w in workers:
+        w.proc.join(max(0.0, deadline - time.monotonic()))
+    _end([w.proc for w in workers])
+
+
 def _processes(fn, args, jobs, progress, limit_s):
     ctx = mp.get_context("fork" if sys.platform.startswith("linux") else "spawn")
     out = [None] * len(args)
     queue = list(enumerate(args))
-    running = {}                        # read end of a point's pipe -> (index, process, deadline)
+    workers = []
     finished = 0
     try:
-        while queue or running:
-            while queue and len(running) < jobs:
-                i, a = queue.pop(0)
-                recv, send = ctx.Pipe(duplex=False)
-                proc = ctx.Process(target=_worker, args=(fn, a, send, os.getpid()), daemon=True)
-                proc.start()
-                send.close()            # else recv never sees EOF when the worker dies
-                running[recv] = (i, proc, time.monotonic() + limit_s if limit_s else float("inf"))
-            next_deadline = min(d for _, _, d in running.values())
-            ready = wait(list(running), timeout=min(1.0, max(0.0, next_deadline - time.monotonic())))
+        while finished < len(args):
+            for w in [w for w in workers if w.index is None] + [None] * (jobs - len(workers)):
+                if not queue:
+                    break
+                if w is None:
+                    w = _Worker(ctx, fn)
+                    workers.append(w)
+                w.give(*queue.pop(0), limit_s)
+            busy = [w for w in workers if w.index is not None]
+            next_deadline = min(w.deadline for w in busy)
+            ready = wait([w.conn for w in busy], timeout=min(1.0, max(0.0, next_deadline - time.monotonic())))
             now = time.monotonic()
-            for conn in list(running):
-                i, proc, deadline = running[conn]
-                if conn in ready:
+            for w in busy:
+                lost = False
+                if w.conn in ready:
                     try:
-                        out[i] = conn.recv()
+                        i, row = w.conn.recv()
                     except (EOFError, OSError):
-                        proc.join()
-                        out[i] = {"status": "failed",
-                                  "error": f"worker: the point's process ended (exit code {proc.exitcode}) "
-                                           "before returning"}
-                elif now > deadline:
-                    out[i] = _timeout_row(limit_s)
+                        i, row, lost = w.index, w.crashed_row(), True
+                elif now > w.deadline:
+                    i, row, lost = w.index, _timeout_row(limit_s), True
                 else:
                     continue
-                del running[conn]
-                conn.close()
-                _end([proc])
+                if lost:
+                    _end([w.proc])      # hung or dead: a fresh worker takes the next point
+                    w.conn.close()
+                    workers.remove(w)
+                w.index = None
+                out[i] = row
                 finished += 1
                 if progress:
                     progress(finished, len(args))
+        _retire(workers)
+        workers = []
     finally:
-        # normal end: nothing left; interrupted (SIGTERM, Ctrl-C) or failed: end every running point,
-        # a second Ctrl-C held back until they are gone
+        # interrupted (SIGTERM, Ctrl-C) or failed: end every worker now, mid-point or not, a second
+        # Ctrl-C held back until they are gone
         with uninterrupted():
-            _end([proc for _, proc, _ in running.values()])
-            for conn in running:
-                conn.close()
+            _end([w.proc for w in workers])
+            for w in workers:
+                w.conn.close()
     return out
 
 
