@@ -14,6 +14,7 @@ from typing import Callable
 from .errors import InputError
 
 EXIT_OK, EXIT_STUDY_FAILED, EXIT_USAGE = 0, 1, 2
+LIST_FIGURE_WIDTH = 32
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,6 +48,9 @@ def _run_options(p):
                    help="simulate everything even if cached (the fresh results are stored)")
     p.add_argument("--cache-dir", type=Path, default=None,
                    help="result cache (default: $NU_EXUDYN_CACHE or .nu_cache/ beside --out)")
+    p.add_argument("--data-dir", type=Path, default=None, metavar="DIR",
+                   help="your own parameter sets (DIR/tyres/NAME.toml, ...), looked up before the package's "
+                   "(also $NU_EXUDYN_DATA)")
 
 
 def _report_options(p):
@@ -62,8 +66,16 @@ def _list_args(p):
 
 def cmd_list(args) -> int:
     from .studies import STUDIES
+    import textwrap
+    w_name = max((len(s.name) for s in STUDIES.values()), default=0)
+    # columns as wide as their longest entry, but a long figure reference wraps inside its column
+    # (below the row) rather than pushing every title far right or out of line
+    w_fig = min(LIST_FIGURE_WIDTH, max((len(s.figure) for s in STUDIES.values()), default=0))
     for s in STUDIES.values():
-        print(f"{s.name:24s} {s.figure:18s} {s.title}")
+        fig = textwrap.wrap(s.figure, w_fig) or [""]
+        print(f"{s.name:{w_name}s}  {fig[0]:{w_fig}s}  {s.title}")
+        for more in fig[1:]:
+            print(f"{'':{w_name}s}  {more}")
     return EXIT_OK
 
 
@@ -160,6 +172,8 @@ def build_parser():
     p = _Parser(prog="nu-report", description="Tyre non-uniformity studies on Exudyn: reproduce the thesis, "
                 "write the report.", epilog="exit codes: 0 ok, 1 a study failed or the run was interrupted, "
                 "2 bad usage or input. 'nu-report COMMAND --help' for a command's options.")
+    from . import __version__
+    p.add_argument("--version", action="version", version=f"nu-report (nu_exudyn) {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser, metavar="COMMAND")
     for c in COMMANDS:
         c.add_arguments(sub.add_parser(c.name, help=c.help, description=c.help))
@@ -169,9 +183,10 @@ def build_parser():
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     from .pipeline.signals import Terminated, sigterm_raises
+    from .paths import using_data_dir
     run = next(c.run for c in COMMANDS if c.name == args.command)
     try:
-        with sigterm_raises():
+        with sigterm_raises(), using_data_dir(getattr(args, "data_dir", None)):
             return run(args)
     except InputError as exc:
         print(f"nu-report: error: {exc}", file=sys.stderr)

@@ -16,7 +16,7 @@ import hashlib
 import math
 
 from ..errors import InputError
-from ..paths import vehicle_dir
+from ..paths import data_names, find_data
 from ._toml import read_toml, take_number, take_number_list
 from .plausibility import check_tyre
 
@@ -94,18 +94,14 @@ _TOP_KEYS = ("description", "source", "values", "rigid_ring", "base_tir")
 
 
 def tyre_names() -> list[str]:
-    return sorted(p.stem for p in (vehicle_dir() / "tyres").glob("*.toml"))
+    return data_names("tyres", ".toml")
 
 
 def resolve_tyre_path(name_or_path) -> Path:
     p = Path(name_or_path)
     if p.suffix in (".toml", ".tir") or p.exists():
         return p
-    candidate = vehicle_dir() / "tyres" / f"{name_or_path}.toml"
-    if not candidate.exists():
-        raise InputError("tyre", name_or_path,
-                         f"unknown tyre set; known: {', '.join(tyre_names())}")
-    return candidate
+    return find_data("tyres", str(name_or_path), ".toml", "tyre")
 
 
 def tyre_files(name_or_path="bias_ply") -> tuple:
