@@ -72,7 +72,7 @@ def _nonuniformity(args, tyre):
     if args.profile is not None:
         angle, fz = nu.load_force_profile(args.profile)
         prof = nu.runout_from_force_profile(angle, fz, tyre.CFz_N_per_m, args.target_fz_amp)
-        return nu.Nonuniformity(runout=prof, label=f"profile {args.profile.name}")
+        return nu.Nonuniformity(nu.RadialRunout(prof), label=f"profile {args.profile.name}")
     if args.nonuniformity:
         return nu.named_nonuniformity(args.nonuniformity, tyre)
     nonuni = nu.Nonuniformity.first_harmonic_runout(args.runout_mm * 1e-3)

@@ -5,6 +5,7 @@ The front door: rig scripts and the CLI use only these names.
 from .errors import InputError
 from .params import TyreParams, load_tyre, tyre_names
 from .models.nonuniformity import Harmonic, RunoutProfile, Nonuniformity
+from .models.effects import Effect, RadialRunout
 from .models.contact import ContactLaw
 from .models.tyre_body import TYRE_MODELS, check_tyre_model
 from .params.nonuniformity_data import load_force_profile, runout_from_force_profile, named_nonuniformity
@@ -20,7 +21,7 @@ from .studies import Study, STUDIES, get_study, run_study
 __version__ = "0.1.0"
 
 __all__ = ["InputError", "TyreParams", "load_tyre", "tyre_names", "Harmonic", "RunoutProfile",
-           "Nonuniformity", "ContactLaw", "FixedAxleRig", "SolverSettings", "steady_rolling",
+           "Nonuniformity", "Effect", "RadialRunout", "ContactLaw", "FixedAxleRig", "SolverSettings", "steady_rolling",
            "axle_excitation", "make_rig", "steady_state", "QuarterCarRig",
            "load_vehicle", "MagicFormulaTyre", "KCRig", "run_kc", "FullVehicle", "TYRE_MODELS", "check_tyre_model", "load_force_profile",
            "runout_from_force_profile", "named_nonuniformity", "Study", "STUDIES", "get_study", "run_study", "__version__"]

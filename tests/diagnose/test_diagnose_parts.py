@@ -41,7 +41,7 @@ def test_unbalance_phasor_agrees_with_the_models_centrifugal_force(bias_ply):
     assert model.params()["unbalance_phase_rad"] == pytest.approx(alpha)
     Om = v / 3.6 / bias_ply.re0_m
     phi = np.arange(720) * 2 * np.pi / 720
-    fx, fz = Nonuniformity.mass_unbalance(me, alpha).unbalance_force(phi, Om)
+    fx, fz = Nonuniformity.mass_unbalance(me, alpha).body_load(phi, Om)
     ph = model.phasors(resp)[0, 0]
     for c, f in enumerate((fx, fz)):
         amp, p = harmonics(f[None, :], (1,))[1]

@@ -1,10 +1,14 @@
 """The contact law against the thesis equations written out by hand (no Exudyn)."""
 import math
+import pickle
 
 import numpy as np
 import pytest
 
 from nu_exudyn import ContactLaw, Nonuniformity, RunoutProfile, Harmonic, load_tyre
+from nu_exudyn.models.effects import RadialRunout
+from nu_exudyn.models.effects.stiffness import StiffnessVariation
+from nu_exudyn.models.effects.unbalance import MassUnbalance
 
 
 def test_nominal_free_rolling_is_an_equilibrium(bias_ply):
@@ -46,10 +50,10 @@ def test_no_force_off_the_road(bias_ply):
 def test_sampled_profile_equals_its_harmonics(bias_ply):
     ang = np.linspace(0, 2 * np.pi, 360, endpoint=False)
     rc = 1e-3 * np.sin(ang) + 0.3e-3 * np.sin(3 * ang + 0.4)
-    sampled = ContactLaw(bias_ply, Nonuniformity(runout=RunoutProfile(samples_angle_rad=tuple(ang),
-                                                                      samples_rc_m=tuple(rc))))
-    series = ContactLaw(bias_ply, Nonuniformity(runout=RunoutProfile(
-        harmonics=(Harmonic(1, 1e-3), Harmonic(3, 0.3e-3, 0.4)))))
+    sampled = ContactLaw(bias_ply, Nonuniformity.of(RadialRunout(RunoutProfile(samples_angle_rad=tuple(ang),
+                                                                              samples_rc_m=tuple(rc)))))
+    series = ContactLaw(bias_ply, Nonuniformity.of(RadialRunout(RunoutProfile(
+        harmonics=(Harmonic(1, 1e-3), Harmonic(3, 0.3e-3, 0.4))))))
     for phi in (0.1, 1.3, 4.0):
         a = sampled(phi, 50.0, 16.0, bias_ply.axle_height_m, 0.0)
         b = series(phi, 50.0, 16.0, bias_ply.axle_height_m, 0.0)
@@ -84,17 +88,53 @@ def test_effective_radius_variation_moves_slip_not_load(bias_ply):
 
 def test_unbalance_force_is_centrifugal():
     n = Nonuniformity.mass_unbalance(0.01, 0.4)
+    assert n.loads_body and not Nonuniformity.first_harmonic_runout(1e-3).loads_body
     for phi in (0.4, 0.4 + math.pi / 2):
-        fx, fz = n.unbalance_force(phi, 80.0)
+        fx, fz = n.body_load(phi, 80.0)
         assert math.hypot(fx, fz) == pytest.approx(0.01 * 80.0 ** 2)
-    fx, fz = n.unbalance_force(0.4, 80.0)       # mass at the contact: pulls the centre down
+    fx, fz = n.body_load(0.4, 80.0)       # mass at the contact: pulls the centre down
     assert fz == pytest.approx(-0.01 * 80.0 ** 2) and abs(fx) < 1e-12
 
 
-def test_nonuniformities_add():
+def test_nonuniformities_add(bias_ply):
     n = (Nonuniformity.first_harmonic_runout(1e-3) + Nonuniformity.stiffness_variation(1e4, 1.0)
          + Nonuniformity.mass_unbalance(0.02, 0.5))
-    assert n.cfza_N_per_m == 1e4 and n.cfza_phase_rad == 1.0 and n.unbalance_kgm == 0.02
-    assert n.runout.series()[0].amplitude_m == 1e-3
-    with pytest.raises(Exception):
-        n + Nonuniformity.stiffness_variation(1.0)
+    assert n.effects == (RadialRunout.first_harmonic(1e-3), StiffnessVariation(1e4, 1.0), MassUnbalance(0.02, 0.5))
+    assert n.terms("rc")[0].amplitude == 1e-3 and n.loads_body
+    assert n.label == "runout 1 mm + CFza 10000 N/m + unbalance 20 g m"
+    # two effects of one kind superpose: CFz0 + sum of both sinusoids, written out by hand
+    two = ContactLaw(bias_ply, n + Nonuniformity.stiffness_variation(3e3, -0.4))
+    phi = 2.2
+    assert two.inputs(phi)[2] == pytest.approx(bias_ply.CFz_N_per_m + 1e4 * math.sin(phi + 1.0)
+                                               + 3e3 * math.sin(phi - 0.4))
+
+
+def test_stiffness_variation_of_any_order(bias_ply):
+    law = ContactLaw(bias_ply, Nonuniformity.of(StiffnessVariation(2e4, 0.7, order=3)))
+    for phi in (0.2, 1.9, 5.5):
+        assert law.inputs(phi)[2] == pytest.approx(bias_ply.CFz_N_per_m + 2e4 * math.sin(3 * phi + 0.7))
+
+
+def test_compiled_inputs_equal_the_channel_sums(bias_ply):
+    """Every combination the law's compiler specialises on, against sums written out here."""
+    rc = Nonuniformity.of(RadialRunout(RunoutProfile(harmonics=(Harmonic(1, 1e-3, 0.2), Harmonic(2, 4e-4, 1.0)))))
+    cfz = Nonuniformity.stiffness_variation(1.5e4, 0.3)
+    dre = Nonuniformity.effective_radius_variation(0.2e-3, -0.5)
+    C0 = bias_ply.CFz_N_per_m
+    for n in (Nonuniformity(), rc, cfz, dre, rc + cfz, rc + dre, cfz + dre, rc + cfz + dre):
+        law = ContactLaw(bias_ply, n)
+        has = {type(e).__name__ for e in n.effects}
+        for phi in (0.0, 1.1, 4.4):
+            r = ("RadialRunout" in has) * (1e-3 * math.sin(phi + 0.2) + 4e-4 * math.sin(2 * phi + 1.0))
+            d = ("RadialRunout" in has) * (1e-3 * math.cos(phi + 0.2) + 8e-4 * math.cos(2 * phi + 1.0))
+            k = C0 + ("StiffnessVariation" in has) * 1.5e4 * math.sin(phi + 0.3)
+            e = ("EffectiveRadiusVariation" in has) * 0.2e-3 * math.sin(phi - 0.5)
+            assert law.inputs(phi) == pytest.approx((r, d, k, e), rel=1e-12, abs=1e-15)
+
+
+def test_law_survives_pickling(bias_ply):
+    """Operating points run in worker processes: the compiled evaluator is rebuilt there."""
+    law = ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(1e-3) + Nonuniformity.stiffness_variation(1e4))
+    back = pickle.loads(pickle.dumps(law))
+    assert back.nonuniformity == law.nonuniformity
+    assert back(0.8, 50.0, 16.0, bias_ply.axle_height_m, 1e-5) == law(0.8, 50.0, 16.0, bias_ply.axle_height_m, 1e-5)

@@ -45,3 +45,43 @@ def test_wheel_mode_frequency(bias_ply):
     sigma = bias_ply.sigma_kappa_m
     f = math.sqrt(bias_ply.re0_m * bias_ply.axle_height_m * bias_ply.CFkappa_N / (sigma * Iw)) / (2 * math.pi)
     assert lin.natural_frequency_hz == pytest.approx(f, rel=1e-6)
+
+
+def test_effect_phasors_through_the_state_space(bias_ply):
+    """order_phasors of a mixed non-uniformity = the sum of its parts, each written out as its input."""
+    from nu_exudyn import Nonuniformity
+    law = ContactLaw(bias_ply)
+    Iw = bias_ply.Iw_nonuniformity_kgm2
+    lin = linear.linearise_fixed_axle(law, 20.0, Iw)
+    W = lin.Omega0
+    rc, psi, cfza, th, me, al, dre, ph = 1e-3, 0.4, 2e4, -0.7, 0.01, 1.3, 0.2e-3, 2.0
+    n = (Nonuniformity.first_harmonic_runout(rc, psi) + Nonuniformity.stiffness_variation(cfza, th)
+         + Nonuniformity.mass_unbalance(me, al) + Nonuniformity.effective_radius_variation(dre, ph))
+    got = linear.order_phasors(lin, n, (1, 2))
+    w = np.array([0.0, rc * np.exp(1j * psi), 1j * rc * np.exp(1j * psi), cfza * np.exp(1j * th), dre * np.exp(1j * ph)])
+    # unbalance m e W^2 (-sin(phi - al), -cos(phi - al)) as phasors of Im(X e^{i phi})
+    unb = me * W ** 2 * np.exp(-1j * al) * np.array([-1.0, -1j])
+    assert got[0] == pytest.approx(lin.frf(W, w) + unb, rel=1e-12)
+    assert np.all(got[1] == 0)
+    # low speed Fz: CFz rc + rho0 CFza, the thesis's fixed-axle rule, plus the (tiny) unbalance
+    contact_only = Nonuniformity.first_harmonic_runout(rc, psi) + Nonuniformity.stiffness_variation(cfza, th)
+    z = linear.order_phasors(linear.linearise_fixed_axle(law, 0.5, Iw), contact_only, (1,))[0, 1]
+    expected = bias_ply.CFz_N_per_m * rc * np.exp(1j * psi) + bias_ply.rho0_m * cfza * np.exp(1j * th)
+    assert z == pytest.approx(expected, rel=1e-6)
+
+
+def test_linear_periodic_state_is_periodic(bias_ply):
+    """The start the rigs use: x(0) of the phasor sum, checked against the ODE of the linear model."""
+    from nu_exudyn import Nonuniformity
+    law = ContactLaw(bias_ply, Nonuniformity())
+    lin = linear.linearise_fixed_axle(law, 15.0, bias_ply.Iw_nonuniformity_kgm2)
+    n = Nonuniformity.first_harmonic_runout(1e-3, 0.3) + Nonuniformity.effective_radius_variation(0.1e-3, 1.0)
+    phi0, Om, u = linear.linear_periodic_state(lin, n)
+    W = lin.Omega0
+    X = sum(lin.state(k * W, w) for k, w in linear.effect_inputs(n))
+    assert phi0 == 0.0 and Om == pytest.approx(W + X[0].imag) and u == pytest.approx(X[1].imag)
+    # x(t) = Im(X e^{i W t}) solves x' = A x + B Im(w e^{i W t}) at t = 0
+    w = linear.input_vector(1, {"rc": 1e-3 * np.exp(0.3j), "dre": 0.1e-3 * np.exp(1j)})
+    lhs = (1j * W * X).imag
+    rhs = (lin.A @ X + lin.B @ w).imag
+    assert lhs == pytest.approx(rhs, rel=1e-9, abs=1e-12)

@@ -46,11 +46,15 @@ def test_profile_scaled_to_target_amplitude(tmp_path):
 def test_catalogue_names_and_targets():
     tyre = load_tyre("radial_vehicle")
     stiff = named_nonuniformity("stiffness", tyre)
-    assert stiff.cfza_N_per_m * tyre.rho0_m == pytest.approx(180.0)
+    (cfza,) = stiff.terms("cfz")
+    assert cfza.amplitude * tyre.rho0_m == pytest.approx(180.0)
     combo = named_nonuniformity("runout+stiffness", tyre, theta_rad=np.pi)
-    assert combo.cfza_phase_rad == pytest.approx(np.pi) and combo.runout.series()[0].amplitude_m == pytest.approx(0.9e-3)
+    assert combo.terms("cfz")[0].phase_rad == pytest.approx(np.pi)
+    assert combo.terms("rc")[0].amplitude == pytest.approx(0.9e-3) and combo.label == "runout+stiffness"
+    unb = named_nonuniformity("unbalance", tyre)
+    assert unb.loads_body and unb.body_load(0.0, 10.0)[1] == pytest.approx(-6e-3 * 10.0 ** 2)
     for name in ("peak", "harmonic"):
-        series = named_nonuniformity(name, tyre).runout.series()
+        series = named_nonuniformity(name, tyre).terms("rc")
         assert len(series) > 3
     with pytest.raises(InputError, match="unknown name"):
         named_nonuniformity("wobble", tyre)
@@ -58,7 +62,37 @@ def test_catalogue_names_and_targets():
 
 def test_peak_profile_is_narrow_and_harmonic_is_first_order():
     tyre = load_tyre("radial_vehicle")
-    peak = {h.order: h.amplitude_m for h in named_nonuniformity("peak", tyre).runout.series()}
-    harm = {h.order: h.amplitude_m for h in named_nonuniformity("harmonic", tyre).runout.series()}
+    peak = {h.order: h.amplitude for h in named_nonuniformity("peak", tyre).terms("rc")}
+    harm = {h.order: h.amplitude for h in named_nonuniformity("harmonic", tyre).terms("rc")}
     assert harm[1] > 5 * max(harm.get(2, 0), harm.get(3, 0))
     assert peak.get(5, 0) > 0.5 * peak[1]      # a narrow bump spreads over many orders
+
+
+def _catalogue_with(tmp_path, monkeypatch, text):
+    d = tmp_path / "nonuniformity"
+    d.mkdir()
+    (d / "catalogue.toml").write_text(text)
+    monkeypatch.setattr("nu_exudyn.params.nonuniformity_data.catalogue_dir", lambda: d)
+    return d / "catalogue.toml"
+
+
+@pytest.mark.parametrize("text, where", [
+    ('[x]\nkind = "wobble"\n', "x.kind"),
+    ('[x]\nkind = "runout"\n', "x.amplitude_mm"),
+    ('[x]\nkind = "runout"\namplitude_mm = "big"\n', "x.amplitude_mm"),
+    ('[x]\nkind = "runout"\namplitude_mm = 1.0\norder = 1.5\n', "x.order"),
+    ('[x]\nkind = "stiffness_variation"\n', "x.target_fz_amp_N"),
+    ('[x]\nkind = "unbalance"\nunbalance_gm = 1.0\nangle_deg = true\n', "x.angle_deg"),
+])
+def test_bad_catalogue_entries_name_file_and_key(tmp_path, monkeypatch, text, where):
+    src = _catalogue_with(tmp_path, monkeypatch, text)
+    with pytest.raises(InputError) as err:
+        named_nonuniformity("x", load_tyre("radial_vehicle"))
+    assert where in str(err.value) and str(src) in str(err.value)
+
+
+def test_catalogue_stiffness_of_higher_order(tmp_path, monkeypatch):
+    _catalogue_with(tmp_path, monkeypatch, '[s2]\nkind = "stiffness_variation"\ncfza_N_per_m = 5000.0\n'
+                                           'theta_deg = 90.0\norder = 2\n')
+    (t,) = named_nonuniformity("s2", load_tyre("radial_vehicle")).terms("cfz")
+    assert (t.order, t.amplitude) == (2, 5000.0) and t.phase_rad == pytest.approx(np.pi / 2)

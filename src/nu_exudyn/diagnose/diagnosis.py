@@ -8,6 +8,7 @@ import time
 import numpy as np
 
 from ..models.contact import ContactLaw
+from ..models.effects import fitted_effects
 from ..params.tyre import load_tyre
 from .confirm import confirm
 from .data import harmonics_of, load_measurement
@@ -53,9 +54,9 @@ def _growth_exponent(speeds, resid, noise):
     return float(np.polyfit(np.log(speeds[ok]), np.log(resid[ok]), 1)[0])
 
 
-_SHOWN = (("rc_m", "rc_phase_rad", "rc", "mm", 1e3), ("cfza_N_per_m", "cfza_phase_rad", "CFza", "kN/m", 1e-3),
-          ("unbalance_kgm", "unbalance_phase_rad", "m e", "kg m", 1.0),
-          ("re_var_m", "re_var_phase_rad", "re_var", "mm", 1e3))
+# (amplitude key, phase key, label, unit, scale): runout first, then every fitted effect's own
+_SHOWN = (("rc_m", "rc_phase_rad", "rc", "mm", 1e3),) + tuple(c.fit_basis.keys + c.fit_basis.shown
+                                                             for c in fitted_effects())
 
 
 def _fmt_params(p: dict) -> str:

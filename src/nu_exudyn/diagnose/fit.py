@@ -1,12 +1,12 @@
 """Fitting non-uniformities to measured order phasors through the linearised shared contact law.
 
 Every response comes from :func:`nu_exudyn.models.linear.linearise_fixed_axle` (finite differences of
-the one contact law) at the measured speeds; nothing here restates the tyre equations. The one
-exception is the mass unbalance, which is not a contact force at all: its centrifugal force on the axle
-is m e Omega^2 (-sin(phi - alpha), -cos(phi - alpha)), i.e. the first-order phasors
-    Fx = -Omega^2 p,  Fz = -i Omega^2 p   with p = m e exp(-i alpha).
-All candidate effects are first-harmonic, and every model is linear in the complex amplitudes
-(rc1, CFza, p, re_var), so each fit is one complex linear least-squares problem over the training speeds.
+the one contact law) at the measured speeds, through :func:`nu_exudyn.models.linear.order_phasors` of a
+unit effect; nothing here restates the tyre equations or names an effect. The baseline is runout at
+every order (the thesis's assumption); the candidates are the effects that declare a fit basis
+(models/effects), each a first-harmonic complex amplitude p (``Effect.from_fit``). Every model is
+linear in the complex amplitudes, so each fit is one complex linear least-squares problem over the
+training speeds.
 """
 from dataclasses import dataclass
 from itertools import combinations
@@ -15,20 +15,16 @@ import math
 import numpy as np
 
 from ..models.contact import ContactLaw
-from ..models.linear import (linearise_fixed_axle, runout_input, stiffness_input, effective_radius_input)
-from ..models.nonuniformity import Harmonic, Nonuniformity, RunoutProfile
+from ..models.effects import RadialRunout, fitted_effects
+from ..models.effects.base import _wrap
+from ..models.linear import linearise_fixed_axle, order_phasors
+from ..models.nonuniformity import Nonuniformity
 
 KMH = 1 / 3.6
 RUNOUT = "runout"
-EFFECTS = ("radial_stiffness_variation", "mass_unbalance", "effective_radius_variation")
-PARAM_NAMES = {RUNOUT: ("rc_m", "rc_phase_rad"),
-               "radial_stiffness_variation": ("cfza_N_per_m", "cfza_phase_rad"),
-               "mass_unbalance": ("unbalance_kgm", "unbalance_phase_rad"),
-               "effective_radius_variation": ("re_var_m", "re_var_phase_rad")}
-
-
-def _wrap(a: float) -> float:
-    return float((a + math.pi) % (2 * math.pi) - math.pi)
+_BY_NAME = {c.fit_basis.name: c for c in fitted_effects()}
+EFFECTS = tuple(_BY_NAME)
+PARAM_NAMES = {RUNOUT: ("rc_m", "rc_phase_rad"), **{n: c.fit_basis.keys for n, c in _BY_NAME.items()}}
 
 
 @dataclass(frozen=True)
@@ -52,12 +48,12 @@ def responses(law: ContactLaw, Iw: float, speeds_kmh, orders) -> Responses:
     eff = {e: np.zeros((len(speeds_kmh), 2), complex) for e in EFFECTS}
     for i, v in enumerate(speeds_kmh):
         lin = linearise_fixed_axle(law, v * KMH, Iw)
-        W = lin.Omega0
         for j, n in enumerate(orders):
-            run[i, j] = lin.frf(n * W, runout_input(n))
-        eff["radial_stiffness_variation"][i] = lin.frf(W, stiffness_input())
-        eff["effective_radius_variation"][i] = lin.frf(W, effective_radius_input())
-        eff["mass_unbalance"][i] = W * W * np.array([-1.0, -1.0j])
+            unit = [0j] * n
+            unit[n - 1] = 1.0
+            run[i, j] = order_phasors(lin, Nonuniformity.of(RadialRunout.of_orders(unit)), (n,))[0]
+        for e, cls in _BY_NAME.items():
+            eff[e][i] = order_phasors(lin, Nonuniformity.of(cls.from_fit(1.0 + 0j)), (1,))[0]
     return Responses(speeds_kmh=speeds_kmh, orders=tuple(orders), runout=run, effects=eff)
 
 
@@ -88,20 +84,14 @@ class Model:
             key, pkey = ("rc_m", "rc_phase_rad") if n == 1 else (f"rc_h{n}_m", f"rc_h{n}_phase_rad")
             out[key], out[pkey] = float(abs(rc)), _wrap(np.angle(rc))
         for e, p in self.effects.items():
-            a, ph = PARAM_NAMES[e]
-            # the unbalance phasor is m e exp(-i alpha), see the module docstring
-            out[a], out[ph] = float(abs(p)), _wrap(-np.angle(p) if e == "mass_unbalance" else np.angle(p))
+            out.update(_BY_NAME[e].fit_values(complex(p)))
         return out
 
     def nonuniformity(self, label: str = "") -> Nonuniformity:
         """The same model for the nonlinear law and the Exudyn rig."""
-        p = self.params()
-        harms = tuple(Harmonic(j + 1, abs(rc), float(np.angle(rc))) for j, rc in enumerate(self.runout))
-        return Nonuniformity(runout=RunoutProfile(harmonics=harms),
-                             cfza_N_per_m=p.get("cfza_N_per_m", 0.0), cfza_phase_rad=p.get("cfza_phase_rad", 0.0),
-                             re_var_m=p.get("re_var_m", 0.0), re_var_phase_rad=p.get("re_var_phase_rad", 0.0),
-                             unbalance_kgm=p.get("unbalance_kgm", 0.0),
-                             unbalance_phase_rad=p.get("unbalance_phase_rad", 0.0), label=label)
+        effects = [RadialRunout.of_orders(self.runout)]
+        effects += [_BY_NAME[e].from_fit(complex(p)) for e, p in self.effects.items()]
+        return Nonuniformity(tuple(effects), label)
 
 
 def baseline_model(Fz: np.ndarray, CFz: float) -> Model:
@@ -152,7 +142,7 @@ def match_low_speed_radial_force(model: Model, law_of, Fz_low: np.ndarray, speed
     orders = np.arange(1, len(model.runout) + 1)
     for _ in range(n_iter):
         nu = model.nonuniformity()
-        fz = law_of(nu).evaluate(phi, Om, speed_kmh * KMH, r_axle, 0.0)["Fz_N"] + nu.unbalance_force(phi, Om)[1]
+        fz = law_of(nu).evaluate(phi, Om, speed_kmh * KMH, r_axle, 0.0)["Fz_N"] + nu.body_load(phi, Om)[1]
         c = np.fft.rfft(fz)[orders] / n_phi
         # 2 Re(c e^{i n phi}) = Im(2 i c e^{i n phi}): the phasor of order n is 2 i c
         miss = Fz_low - 2j * c

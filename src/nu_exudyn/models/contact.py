@@ -16,8 +16,10 @@ Conventions (thesis section 4.1):
 The moment arm drc/dphi is the horizontal shift of the lowest point of the free tread circle; for the
 first harmonic it is the thesis's rc cos(phi), and it generalises that term to any profile.
 Fx and Fz are the forces of the road on the tyre, which the massless single-point tyre passes to the rim.
-A mass unbalance is not a contact force: the rigs add ``Nonuniformity.unbalance_force`` to the body
-that carries it (the rim for the single-point tyre, the ring for the rigid ring).
+The non-uniformity's effects (models/effects) enter only through (rc, drc/dphi, CFz, dre) at phi; they are
+compiled into one fast evaluator when the law is built. An effect that is not a contact force (the mass
+unbalance) is a body load: the rigs add ``Nonuniformity.body_load`` to the body that carries the tyre
+(the rim for the single-point tyre, the ring for the rigid ring).
 """
 from dataclasses import dataclass
 import bisect
@@ -26,6 +28,7 @@ import math
 import numpy as np
 
 from ..params.tyre import TyreParams
+from .effects import CFZ, DRE, RC
 from .nonuniformity import Nonuniformity, RunoutEvaluator
 
 
@@ -83,6 +86,45 @@ def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float, dre: fl
     return Fx, Fz, dudt, My
 
 
+def _sum_of_sines(terms):
+    """phi -> sum a sin(n phi + p) over terms (order, amplitude, phase), or None for no terms."""
+    sin = math.sin
+    if not terms:
+        return None
+    if len(terms) == 1:
+        n, a, p = terms[0]
+        if n == 1:
+            return lambda phi: a * sin(phi + p)
+        return lambda phi: a * sin(n * phi + p)
+    return lambda phi: sum(a * sin(n * phi + p) for n, a, p in terms)
+
+
+def compile_inputs(cfz0: float, rc_terms, cfz_terms, dre_terms):
+    """The contact law's inputs(phi) -> (rc, drc/dphi, CFz, dre) for given channel terms, specialised
+    once so that a call costs no more than the hand-written law did (it runs in every Exudyn user-function
+    call). rc terms go through RunoutEvaluator (tabulated for long series); cfz/dre terms are
+    (order, amplitude, phase) tuples."""
+    rc_eval = RunoutEvaluator(rc_terms) if rc_terms else None
+    cfz_f, dre_f = _sum_of_sines(cfz_terms), _sum_of_sines(dre_terms)
+    if cfz_f is None and dre_f is None:
+        if rc_eval is None:
+            uniform = (0.0, 0.0, cfz0, 0.0)
+            return lambda phi: uniform
+
+        def inputs(phi):
+            rc, drc = rc_eval(phi)
+            return rc, drc, cfz0, 0.0
+        return inputs
+    rc_eval = rc_eval or (lambda phi: (0.0, 0.0))
+    cfz_f = cfz_f or (lambda phi: 0.0)
+    dre_f = dre_f or (lambda phi: 0.0)
+
+    def inputs(phi):
+        rc, drc = rc_eval(phi)
+        return rc, drc, cfz0 + cfz_f(phi), dre_f(phi)
+    return inputs
+
+
 class ContactLaw:
     """The law for one tyre set and one non-uniformity: ``law(phi, Omega, V, r, u)``.
 
@@ -97,19 +139,16 @@ class ContactLaw:
         self.tyre = tyre
         self.nonuniformity = nonuniformity or Nonuniformity()
         self.constants = constants or ContactConstants.of(tyre)
-        self._runout = RunoutEvaluator(self.nonuniformity.runout)
+        self._cfza_scale = cfza_scale
         n = self.nonuniformity
-        self._cfza, self._theta = n.cfza_N_per_m * cfza_scale, n.cfza_phase_rad
-        self._re_var, self._re_phase = n.re_var_m, n.re_var_phase_rad
+        cfz = tuple((t.order, t.amplitude * cfza_scale, t.phase_rad) for t in n.terms(CFZ))
+        dre = tuple((t.order, t.amplitude, t.phase_rad) for t in n.terms(DRE))
+        self.inputs = compile_inputs(self.constants.CFz0, n.terms(RC), cfz, dre)
+        """inputs(phi) -> (rc [m], drc/dphi [m], CFz [N/m], dre [m]) at rotation angle phi."""
 
-    def inputs(self, phi: float):
-        """(rc [m], drc/dphi [m], CFz [N/m], dre [m]) at rotation angle phi."""
-        rc, drc = self._runout(phi)
-        cfz = self.constants.CFz0
-        if self._cfza:
-            cfz += self._cfza * math.sin(phi + self._theta)
-        dre = self._re_var * math.sin(phi + self._re_phase) if self._re_var else 0.0
-        return rc, drc, cfz, dre
+    def __reduce__(self):
+        # the compiled evaluator is a closure: rebuild it in the worker process instead of pickling it
+        return ContactLaw, (self.tyre, self.nonuniformity, self.constants, self._cfza_scale)
 
     def __call__(self, phi: float, Omega: float, V: float, r: float, u: float):
         rc, drc, cfz, dre = self.inputs(phi)

@@ -14,6 +14,7 @@ import math
 import numpy as np
 
 from .contact import ContactLaw, contact_core
+from .effects import CFZ, DRE, RC
 
 
 # ---- the thesis's closed forms -------------------------------------------------------------------
@@ -112,21 +113,53 @@ def linearise_fixed_axle(law: ContactLaw, V: float, Iw: float, r_nom: float | No
 
 
 N_INPUTS = 5
+_INDEX = {RC: 1, CFZ: 3, DRE: 4}     # input vector slots of the contact channels (drc/dphi is slot 2)
+
+
+def input_vector(order: int, channels: dict) -> np.ndarray:
+    """Input phasor w for contact-channel phasors {channel: complex} of one order n at n Omega0:
+    the slope follows from rc, drc/dphi = i n rc."""
+    w = np.zeros(N_INPUTS, complex)
+    for ch, p in channels.items():
+        w[_INDEX[ch]] += p
+    w[2] = 1j * order * w[1]
+    return w
+
+
+def effect_inputs(nonuniformity) -> list:
+    """[(order, w)] of a non-uniformity's contact effects, for the state space above."""
+    return [(n, input_vector(n, chans)) for n, chans in sorted(nonuniformity.contact_phasors().items())]
 
 
 def runout_input(order: int, amplitude: complex = 1.0) -> np.ndarray:
     """Input phasor for a runout harmonic a e^{i n Omega0 t}: rc = a, drc/dphi = i n a."""
-    return np.array([0.0, amplitude, 1j * order * amplitude, 0.0, 0.0])
-
-
-def stiffness_input(amplitude: complex = 1.0) -> np.ndarray:
-    """Input phasor for a first-harmonic radial-stiffness variation CFza e^{i Omega0 t}."""
-    return np.array([0.0, 0.0, 0.0, amplitude, 0.0])
-
-
-def effective_radius_input(amplitude: complex = 1.0) -> np.ndarray:
-    """Input phasor for a first-harmonic effective-radius variation re_var e^{i Omega0 t}."""
-    return np.array([0.0, 0.0, 0.0, 0.0, amplitude])
+    return input_vector(order, {RC: amplitude})
 
 
 AXLE_INPUT = np.array([1.0, 0.0, 0.0, 0.0, 0.0])
+
+
+def order_phasors(lin: LinearFixedAxle, nonuniformity, orders) -> np.ndarray:
+    """Linear steady-state [Fx, Fz] phasors (order, 2) of the rim forces at the given orders: the contact
+    effects through the state space plus the body loads (which the fixed axle holds directly)."""
+    out = np.zeros((len(orders), 2), complex)
+    pos = {n: j for j, n in enumerate(orders)}
+    for n, w in effect_inputs(nonuniformity):
+        if n in pos:
+            out[pos[n]] += lin.frf(n * lin.Omega0, w)
+    for n, (px, pz) in nonuniformity.body_load_phasors(lin.Omega0).items():
+        if n in pos:
+            out[pos[n]] += (px, pz)
+    return out
+
+
+def linear_periodic_state(lin: LinearFixedAxle, nonuniformity, axle_z0_m: float = 0.0,
+                          axle_freq_hz: float = 0.0) -> list:
+    """Initial [phi, Omega, u] at phi = 0 on the linear periodic solution (effects plus a sinusoidal axle
+    motion z0 sin(2 pi f t)), so that a simulation started there has little transient left."""
+    x = np.zeros(2, complex)
+    for n, w in effect_inputs(nonuniformity):
+        x += lin.state(n * lin.Omega0, w)
+    if axle_z0_m:
+        x += lin.state(2 * math.pi * axle_freq_hz, AXLE_INPUT * axle_z0_m)
+    return [0.0, lin.Omega0 + x[0].imag, x[1].imag]

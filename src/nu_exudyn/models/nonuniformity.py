@@ -1,8 +1,9 @@
-"""Tyre non-uniformities as hashable data: radial runout profiles and radial-stiffness variation.
+"""A tyre non-uniformity: a sum of effects (models/effects) plus a label, as hashable data.
 
-Angles follow eq. 4.1: phi is the tyre rotation angle, runout rc(phi) = sum_n a_n sin(n phi + psi_n).
-A sampled profile (angle, rc) is turned into its trigonometric interpolant (FFT) and tabulated on a fine
-grid, so that the contact law reads value and slope by interpolation at O(1) cost per call.
+Nothing here knows which effects exist: the contact law, the linear model, the rigs and diagnose ask
+the sum for its contact terms per channel (rc, cfz, dre), its body load and its phasors.
+The runout channel is read by interpolation in a fine table when it has many harmonics, so that the
+contact law costs O(1) per call (:class:`RunoutEvaluator`).
 """
 from dataclasses import dataclass, field
 import math
@@ -10,150 +11,117 @@ import math
 import numpy as np
 
 from ..errors import InputError
+from .effects import CHANNELS, RC, Effect, Harmonic, RunoutProfile, Sinusoid
+from .effects.effective_radius import EffectiveRadiusVariation
+from .effects.runout import RadialRunout
+from .effects.stiffness import StiffnessVariation
+from .effects.unbalance import MassUnbalance
 
 TABLE_POINTS = 4096
-MAX_SAMPLED_ORDER = 64
 
-
-@dataclass(frozen=True)
-class Harmonic:
-    """One runout harmonic: amplitude_m * sin(order * phi + phase_rad)."""
-
-    order: int
-    amplitude_m: float
-    phase_rad: float = 0.0
-
-
-@dataclass(frozen=True)
-class RunoutProfile:
-    """A free-radius variation rc(phi): a harmonic series, or samples (angle_rad, rc_m) over a revolution."""
-
-    harmonics: tuple = ()
-    samples_angle_rad: tuple = ()
-    samples_rc_m: tuple = ()
-
-    def __post_init__(self):
-        for h in self.harmonics:
-            if not isinstance(h, Harmonic) or h.order < 1:
-                raise InputError("runout", "harmonics", f"bad harmonic {h!r} (order must be >= 1)")
-        if len(self.samples_angle_rad) != len(self.samples_rc_m):
-            raise InputError("runout", "samples", "angles and radii differ in length")
-
-    @property
-    def is_zero(self) -> bool:
-        return not self.samples_rc_m and all(h.amplitude_m == 0.0 for h in self.harmonics)
-
-    def series(self) -> tuple:
-        """The profile as a tuple of Harmonic (sampled profiles via their FFT, mean removed)."""
-        if not self.samples_rc_m:
-            return tuple(h for h in self.harmonics if h.amplitude_m != 0.0) 
-        return self.harmonics + _harmonics_of_samples(self.samples_angle_rad, self.samples_rc_m)
-
-    def scaled(self, factor: float) -> "RunoutProfile":
-        return RunoutProfile(
-            harmonics=tuple(Harmonic(h.order, h.amplitude_m * factor, h.phase_rad) for h in self.harmonics),
-            samples_angle_rad=self.samples_angle_rad,
-            samples_rc_m=tuple(r * factor for r in self.samples_rc_m))
-
-
-def _harmonics_of_samples(angle, rc) -> tuple:
-    """Harmonics of a sampled periodic profile: periodic linear interpolation onto a uniform grid, FFT."""
-    angle = np.asarray(angle, float)
-    rc = np.asarray(rc, float)
-    n = 1024
-    grid = np.arange(n) * 2 * np.pi / n
-    values = np.interp(grid, angle, rc, period=2 * np.pi)
-    spec = np.fft.rfft(values) / n
-    out = []
-    for k in range(1, min(MAX_SAMPLED_ORDER, n // 2 - 1) + 1):
-        c = spec[k]
-        amp = 2 * abs(c)
-        if amp > 0:
-            # 2 Re(c e^{ik phi}) = amp cos(k phi + arg c) = amp sin(k phi + arg c + pi/2)
-            out.append(Harmonic(k, float(amp), float(np.angle(c) + np.pi / 2)))
-    return tuple(out)
+__all__ = ["Nonuniformity", "RunoutEvaluator", "Harmonic", "RunoutProfile", "Sinusoid", "TABLE_POINTS"]
 
 
 @dataclass(frozen=True)
 class Nonuniformity:
-    """Any combination of the non-uniformities the contact law and the rigs know.
+    """A sum of effects: ``Nonuniformity((RadialRunout.first_harmonic(1e-3), StiffnessVariation(1e4)))``.
 
-    runout:                 free-radius variation rc(phi) (eq. 4.1)
-    cfza_N_per_m, cfza_phase_rad:
-                            CFz = CFz0 + CFza sin(phi + theta), theta relative to the runout (eq. 4.12)
-    re_var_m, re_var_phase_rad:
-                            effective-rolling-radius variation not tied to runout (e.g. tread-thickness
-                            variation, left out by the thesis): re += re_var sin(phi + phase)
-    unbalance_kgm, unbalance_phase_rad:
-                            mass unbalance m*e at material angle alpha (the mass is at the contact when
-                            phi = alpha); its centrifugal force on the wheel centre is
-                            m e Omega^2 (-sin(phi - alpha), -cos(phi - alpha)) in (x forward, z up).
+    Effects of the same kind add (two stiffness variations are their sum: each is a term of a series).
     """
 
-    runout: RunoutProfile = field(default_factory=RunoutProfile)
-    cfza_N_per_m: float = 0.0
-    cfza_phase_rad: float = 0.0
-    re_var_m: float = 0.0
-    re_var_phase_rad: float = 0.0
-    unbalance_kgm: float = 0.0
-    unbalance_phase_rad: float = 0.0
+    effects: tuple = ()
     label: str = ""
+    loads_body: bool = field(init=False, repr=False, compare=False, default=False)
+
+    def __post_init__(self):
+        if isinstance(self.effects, Effect):
+            object.__setattr__(self, "effects", (self.effects,))
+        for e in self.effects:
+            if not isinstance(e, Effect):
+                raise InputError("nonuniformity", "effects", f"not an effect: {e!r}")
+        object.__setattr__(self, "effects", tuple(self.effects))
+        # read in every call of the rigs' user functions: computed once
+        object.__setattr__(self, "loads_body", any(e.loads_body for e in self.effects))
 
     @staticmethod
+    def of(*effects, label: str = "") -> "Nonuniformity":
+        return Nonuniformity(tuple(effects), label)
+
+    # convenience spellings of the public API (rig scripts, tests); the machinery never uses them
+    @staticmethod
     def first_harmonic_runout(rc_m: float, phase_rad: float = 0.0) -> "Nonuniformity":
-        return Nonuniformity(runout=RunoutProfile(harmonics=(Harmonic(1, rc_m, phase_rad),)),
-                             label=f"runout {rc_m * 1e3:g} mm")
+        return Nonuniformity.of(RadialRunout.first_harmonic(rc_m, phase_rad), label=f"runout {rc_m * 1e3:g} mm")
 
     @staticmethod
     def stiffness_variation(cfza_N_per_m: float, theta_rad: float = 0.0) -> "Nonuniformity":
-        return Nonuniformity(cfza_N_per_m=cfza_N_per_m, cfza_phase_rad=theta_rad,
-                             label=f"CFza {cfza_N_per_m:g} N/m")
+        e = StiffnessVariation(cfza_N_per_m, theta_rad)
+        return Nonuniformity.of(e, label=e.describe())
 
     @staticmethod
     def mass_unbalance(unbalance_kgm: float, phase_rad: float = 0.0) -> "Nonuniformity":
-        return Nonuniformity(unbalance_kgm=unbalance_kgm, unbalance_phase_rad=phase_rad,
-                             label=f"unbalance {unbalance_kgm * 1e3:g} g m")
+        e = MassUnbalance(unbalance_kgm, phase_rad)
+        return Nonuniformity.of(e, label=e.describe())
 
     @staticmethod
     def effective_radius_variation(re_var_m: float, phase_rad: float = 0.0) -> "Nonuniformity":
-        return Nonuniformity(re_var_m=re_var_m, re_var_phase_rad=phase_rad,
-                             label=f"re variation {re_var_m * 1e3:g} mm")
+        e = EffectiveRadiusVariation(re_var_m, phase_rad)
+        return Nonuniformity.of(e, label=e.describe())
 
-    def unbalance_force(self, phi, Omega):
-        """Centrifugal force of the unbalance on the wheel centre, (Fx, Fz) [N]; arrays or scalars."""
-        if not self.unbalance_kgm:
-            return 0.0 * phi, 0.0 * phi
-        f = self.unbalance_kgm * Omega * Omega
-        a = phi - self.unbalance_phase_rad
-        return -f * np.sin(a), -f * np.cos(a)
+    @property
+    def is_uniform(self) -> bool:
+        return not self.loads_body and not any(self.terms(ch) for ch in CHANNELS)
+
+    def terms(self, channel: str) -> tuple:
+        """All Sinusoid terms the effects add to one contact channel (rc, cfz or dre)."""
+        return tuple(t for e in self.effects for t in e.contact_terms().get(channel, ()))
+
+    def contact_phasor(self, channel: str, order: int) -> complex:
+        """Sum of the order-``order`` phasors of one channel (x = Im(X e^{i n phi}))."""
+        return sum((t.phasor for t in self.terms(channel) if t.order == order), 0j)
+
+    def contact_phasors(self) -> dict:
+        """{order: {channel: complex}} of all effects: the linearised model's inputs."""
+        out = {}
+        for e in self.effects:
+            for n, chans in e.contact_phasors().items():
+                d = out.setdefault(n, {})
+                for ch, p in chans.items():
+                    d[ch] = d.get(ch, 0j) + p
+        return out
+
+    def body_load(self, phi, Omega):
+        """(Fx, Fz) [N] of all effects on the body that carries the tyre; arrays or scalars."""
+        fx, fz = 0.0 * phi, 0.0 * phi
+        for e in self.effects:
+            if e.loads_body:
+                ex, ez = e.body_load(phi, Omega)
+                fx, fz = fx + ex, fz + ez
+        return fx, fz
+
+    def body_load_phasors(self, Omega0: float) -> dict:
+        """{order: (Fx, Fz) complex} of the body loads in steady rolling at Omega0."""
+        out = {}
+        for e in self.effects:
+            for n, (px, pz) in e.body_load_phasors(Omega0).items():
+                ox, oz = out.get(n, (0j, 0j))
+                out[n] = (ox + px, oz + pz)
+        return out
 
     def __add__(self, other: "Nonuniformity") -> "Nonuniformity":
-        def pick(amp, phase):
-            a, b = getattr(self, amp), getattr(other, amp)
-            if a and b:
-                raise InputError("nonuniformity", amp, "cannot add two of this kind; give one with both")
-            src = self if a else other
-            return getattr(src, amp), getattr(src, phase)
-        cfza, theta = pick("cfza_N_per_m", "cfza_phase_rad")
-        re_var, re_phase = pick("re_var_m", "re_var_phase_rad")
-        unb, unb_phase = pick("unbalance_kgm", "unbalance_phase_rad")
-        a, b = self.runout, other.runout
-        if a.samples_rc_m and b.samples_rc_m:
-            raise InputError("nonuniformity", "runout", "cannot combine two sampled profiles")
-        s = a if a.samples_rc_m else b
-        runout = RunoutProfile(harmonics=a.harmonics + b.harmonics,
-                               samples_angle_rad=s.samples_angle_rad, samples_rc_m=s.samples_rc_m)
         label = " + ".join(x for x in (self.label, other.label) if x)
-        return Nonuniformity(runout=runout, cfza_N_per_m=cfza, cfza_phase_rad=theta, re_var_m=re_var,
-                             re_var_phase_rad=re_phase, unbalance_kgm=unb, unbalance_phase_rad=unb_phase,
-                             label=label)
+        return Nonuniformity(self.effects + other.effects, label)
 
 
 class RunoutEvaluator:
-    """rc(phi) and drc/dphi, fast for scalars: direct sums for a few harmonics, else a fine table."""
+    """rc(phi) and drc/dphi, fast for scalars: direct sums for a few harmonics, else a fine table.
 
-    def __init__(self, profile: RunoutProfile):
-        self.terms = tuple((h.order, h.amplitude_m, h.phase_rad) for h in profile.series())
+    ``terms``: the rc channel's Sinusoid terms (or a RunoutProfile).
+    """
+
+    def __init__(self, terms):
+        if isinstance(terms, RunoutProfile):
+            terms = RadialRunout(terms).contact_terms().get(RC, ())
+        self.terms = tuple((t.order, t.amplitude, t.phase_rad) for t in terms)
         self.tabulated = len(self.terms) > 4
         if self.tabulated:
             grid = np.arange(TABLE_POINTS + 1) * 2 * np.pi / TABLE_POINTS
@@ -180,4 +148,3 @@ class RunoutEvaluator:
             val += a * math.sin(arg)
             der += a * n * math.cos(arg)
         return val, der
-

@@ -12,7 +12,9 @@ import tomllib
 import numpy as np
 
 from ..errors import InputError
-from ..models.nonuniformity import Harmonic, Nonuniformity, RunoutProfile
+from ..models.effects import CatalogueEntry, catalogue_kinds, effect_for_kind
+from ..models.effects.runout import runout_from_force_profile  # noqa: F401  (public API, see __init__)
+from ..models.nonuniformity import Nonuniformity
 from ..paths import vehicle_dir
 from .tyre import TyreParams
 
@@ -59,29 +61,6 @@ def load_force_profile(path) -> tuple:
     return np.radians(angles), np.asarray(forces)
 
 
-def runout_from_force_profile(angle_rad, Fz_N, CFz_N_per_m: float, target_fz_amp_N: float | None = None) -> RunoutProfile:
-    """Runout profile rc = (Fz - mean)/CFz, optionally scaled so that CFz * ptp(rc)/2 = target."""
-    rc = (np.asarray(Fz_N, float) - np.mean(Fz_N)) / CFz_N_per_m
-    if target_fz_amp_N is not None:
-        amp = CFz_N_per_m * np.ptp(rc) / 2
-        if amp <= 0:
-            raise InputError("force profile", "Fz_N", "profile has no variation to scale")
-        rc = rc * (target_fz_amp_N / amp)
-    return RunoutProfile(samples_angle_rad=tuple(float(a) for a in angle_rad),
-                         samples_rc_m=tuple(float(r) for r in rc))
-
-
-def _number(src, name, entry, key, default=None):
-    if key not in entry:
-        if default is None:
-            raise InputError(src, f"{name}.{key}", "missing key")
-        return default
-    v = entry[key]
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(float(v)):
-        raise InputError(src, f"{name}.{key}", f"expected a finite number, got {v!r}")
-    return float(v)
-
-
 def catalogue() -> dict:
     src = catalogue_dir() / "catalogue.toml"
     try:
@@ -91,34 +70,22 @@ def catalogue() -> dict:
 
 
 def named_nonuniformity(name: str, tyre: TyreParams, theta_rad: float | None = None) -> Nonuniformity:
-    """A catalogue entry (or several joined by '+') for a tyre set; theta_rad overrides a stiffness phase."""
+    """A catalogue entry (or several joined by '+') for a tyre set; theta_rad overrides a stiffness phase.
+
+    Each entry's ``kind`` names the effect that reads it (models/effects registers them by kind)."""
     cat = catalogue()
     src = catalogue_dir() / "catalogue.toml"
-    total = Nonuniformity()
+    overrides = {} if theta_rad is None else {"theta_rad": theta_rad}
+    effects = []
     for part in name.split("+"):
         part = part.strip()
         if part not in cat:
             raise InputError("nonuniformity", part, f"unknown name; known: {', '.join(cat)}")
-        total = total + _entry(src, part, cat[part], tyre, theta_rad)
-    return Nonuniformity(**{**total.__dict__, "label": name})
-
-
-def _entry(src, name, e, tyre, theta_rad):
-    kind = e.get("kind")
-    if kind == "runout":
-        order = int(_number(src, name, e, "order", 1))
-        return Nonuniformity(runout=RunoutProfile(harmonics=(Harmonic(order, _number(src, name, e, "amplitude_mm") * 1e-3,
-                                                                      math.radians(_number(src, name, e, "phase_deg", 0.0))),)))
-    if kind == "stiffness_variation":
-        cfza = (_number(src, name, e, "cfza_N_per_m") if "cfza_N_per_m" in e
-                else _number(src, name, e, "target_fz_amp_N") / tyre.rho0_m)
-        theta = theta_rad if theta_rad is not None else math.radians(_number(src, name, e, "theta_deg", 0.0))
-        return Nonuniformity.stiffness_variation(cfza, theta)
-    if kind == "force_profile":
-        angle, fz = load_force_profile(catalogue_dir() / str(e.get("file", "")))
-        target = _number(src, name, e, "target_fz_amp_N") if "target_fz_amp_N" in e else None
-        return Nonuniformity(runout=runout_from_force_profile(angle, fz, tyre.CFz_N_per_m, target))
-    if kind == "unbalance":
-        return Nonuniformity.mass_unbalance(_number(src, name, e, "unbalance_gm") * 1e-3,
-                                            math.radians(_number(src, name, e, "angle_deg", 0.0)))
-    raise InputError(src, f"{name}.kind", f"unknown kind {kind!r}")
+        e = cat[part]
+        if not isinstance(e, dict):
+            raise InputError(src, part, "expected a table")
+        cls = effect_for_kind(e.get("kind"))
+        if cls is None:
+            raise InputError(src, f"{part}.kind", f"unknown kind {e.get('kind')!r}; known: {', '.join(catalogue_kinds())}")
+        effects.append(cls.from_catalogue(CatalogueEntry(src, part, e, catalogue_dir(), overrides, load_force_profile), tyre))
+    return Nonuniformity(tuple(effects), name)

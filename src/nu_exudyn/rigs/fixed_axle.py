@@ -108,7 +108,7 @@ class FixedAxleRig:
         (the axle holds both)."""
         law = self.law
         f = law.evaluate(states["phi"], states["Omega"], self.V, states["r"], states["u"])
-        ux, uz = law.nonuniformity.unbalance_force(states["phi"], states["Omega"])
+        ux, uz = law.nonuniformity.body_load(states["phi"], states["Omega"])
         return f["Fx_N"] + ux, f["Fz_N"] + uz
 
     def start(self):
@@ -128,27 +128,18 @@ ORDERS = (1, 2, 3, 4)
 
 def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
     """Initial [phi, Omega, u] on the linear periodic solution, so that little transient is left."""
-    from ..models.linear import linearise_fixed_axle, runout_input, effective_radius_input, AXLE_INPUT
+    from ..models.linear import linearise_fixed_axle, linear_periodic_state
     lin = linearise_fixed_axle(law, V, Iw)
-    x = np.zeros(2, complex)
-    n = law.nonuniformity
-    for h in n.runout.series():
-        w = runout_input(h.order, h.amplitude_m * np.exp(1j * h.phase_rad))
-        x += lin.state(h.order * lin.Omega0, w)
-    if n.re_var_m:
-        x += lin.state(lin.Omega0, effective_radius_input(n.re_var_m * np.exp(1j * n.re_var_phase_rad)))
-    if axle.z0_m:
-        x += lin.state(2 * math.pi * axle.freq_hz, AXLE_INPUT * axle.z0_m)
-    return lin, [0.0, lin.Omega0 + x[0].imag, x[1].imag]
+    return lin, linear_periodic_state(lin, law.nonuniformity, axle.z0_m, axle.freq_hz)
 
 
 def significant_order(nonuniformity, rel: float = 0.01) -> int:
     """Highest runout order with at least ``rel`` of the largest harmonic's amplitude (1 if none)."""
-    series = nonuniformity.runout.series()
+    series = nonuniformity.terms("rc")
     if not series:
         return 1
-    top = max(h.amplitude_m for h in series)
-    return max(h.order for h in series if h.amplitude_m >= rel * top)
+    top = max(h.amplitude for h in series)
+    return max(h.order for h in series if h.amplitude >= rel * top)
 
 
 def make_rig(law: ContactLaw, Iw_kgm2: float, speed_mps: float, tyre_model: str = "single_point",

@@ -80,8 +80,8 @@ class RingFixedAxleRig:
         def ring_force(mbs, t, itemNumber, q, q_t):
             u = float(mbs.GetNodeOutput(n1, coords))   # a 1-coordinate node returns a float
             Fx, Fz, _, My = law(q[3], q_t[3], V + q_t[1], r_axle + q[2], u)
-            if nonuni.unbalance_kgm:
-                ux, uz = nonuni.unbalance_force(q[3], q_t[3])
+            if nonuni.loads_body:
+                ux, uz = nonuni.body_load(q[3], q_t[3])
                 Fx, Fz = Fx + ux, Fz + uz
             return [0.0, Fx, Fz, My]
 

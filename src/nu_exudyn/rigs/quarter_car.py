@@ -95,8 +95,8 @@ class QuarterCarRig:
         else:
             Fx, Fz, dudt, My = law(q[2], q_t[2], V, self.r_contact0 + q[1], u)
             phi, Om = q[2], q_t[2]
-        if self.nonuniformity.unbalance_kgm:
-            ux, uz = self.nonuniformity.unbalance_force(phi, Om)
+        if self.nonuniformity.loads_body:
+            ux, uz = self.nonuniformity.body_load(phi, Om)
             Fx, Fz = Fx + ux, Fz + uz
         return Fx, Fz, dudt, My
 

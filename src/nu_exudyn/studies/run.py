@@ -130,7 +130,8 @@ def _run_study(study, quick, jobs, tyre, progress, inputs):
             df["gain_nonlinear_N_per_m"] = df["Fx_h1_N"] / rc1 if "Fx_h1_N" in df else np.nan
         else:
             df["Fx_h1_linear_N"] = np.abs(lin) * rc1
-            df["Fz_pp_linear_N"] = 2 * (params.CFz_N_per_m * rc1 + law.nonuniformity.cfza_N_per_m * params.rho0_m)
+            df["Fz_pp_linear_N"] = [2 * abs(linear.order_phasors(linear.linearise_fixed_axle(law, v * KMH, Iw),
+                                                                  law.nonuniformity, (1,))[0, 1]) for v in grid]
     elif study.kind == "frf_axle_height":
         rows = map_points(partial(_axle_point, law, Iw, study.z0_m), grid, jobs, study.name, progress)
         df = pd.DataFrame(rows)
@@ -175,10 +176,7 @@ def _run_study(study, quick, jobs, tyre, progress, inputs):
 
 
 def _first_harmonic_runout(law: ContactLaw) -> float:
-    for h in law.nonuniformity.runout.series():
-        if h.order == 1:
-            return h.amplitude_m
-    return 0.0
+    return abs(law.nonuniformity.contact_phasor("rc", 1))
 
 
 def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None) -> dict:

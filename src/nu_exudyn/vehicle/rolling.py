@@ -102,7 +102,7 @@ class CarTyre:
         self.last = None                   # outputs of the last advance()
         self._sigma = law.constants.sigma
         n = law.nonuniformity
-        self._uniform = not (n.runout or n.cfza_N_per_m or n.re_var_m or n.unbalance_kgm)
+        self._uniform = n.is_uniform
         self._loads = None
         self.spring = None
         self._cos_camber = None           # of the step start: see vertical()
@@ -167,8 +167,8 @@ class CarTyre:
         M = list(_cross(arm, F))
         Mv = _cross((arm[0] + drc * ex[0], arm[1] + drc * ex[1], arm[2]), (0.0, 0.0, Fz))
         M = [M[0] + Mv[0], M[1] + Mv[1], M[2] + Mv[2] + Mz]
-        if not self._uniform and self.law.nonuniformity.unbalance_kgm:
-            ub_x, ub_z = self.law.nonuniformity.unbalance_force(phi, Omega)
+        if self.law.nonuniformity.loads_body:
+            ub_x, ub_z = self.law.nonuniformity.body_load(phi, Omega)
             F = [F[i] + ub_x * ex[i] - ub_z * d[i] for i in range(3)]
         M_axle = _dot(M, a)
         gyro = _cross(w, a)             # -Iyy Omega (omega x a): the hub turns the spinning wheel

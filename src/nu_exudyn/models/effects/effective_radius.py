@@ -1,0 +1,26 @@
+"""Effective-rolling-radius variation not tied to runout (e.g. tread-thickness variation, left out by
+the thesis): re += dre sin(n phi + phase), the dre channel of the contact law (4.19)."""
+from dataclasses import dataclass
+import math
+
+from .base import DRE, Effect, FitBasis, Sinusoid, register
+
+
+@register
+@dataclass(frozen=True)
+class EffectiveRadiusVariation(Effect):
+    re_var_m: float
+    phase_rad: float = 0.0
+    order: int = 1
+
+    fit_basis = FitBasis("effective_radius_variation", ("re_var_m", "re_var_phase_rad"), ("re_var", "mm", 1e3), 3)
+
+    def contact_terms(self) -> dict:
+        return {DRE: (Sinusoid(self.order, self.re_var_m, self.phase_rad),)} if self.re_var_m else {}
+
+    @classmethod
+    def from_fit(cls, p: complex) -> "EffectiveRadiusVariation":
+        return cls(abs(p), math.atan2(p.imag, p.real))
+
+    def describe(self) -> str:
+        return f"re variation {self.re_var_m * 1e3:g} mm"
