@@ -96,3 +96,24 @@ def test_catalogue_stiffness_of_higher_order(tmp_path, monkeypatch):
                                            'theta_deg = 90.0\norder = 2\n')
     (t,) = named_nonuniformity("s2", load_tyre("radial_vehicle")).terms("cfz")
     assert (t.order, t.amplitude) == (2, 5000.0) and t.phase_rad == pytest.approx(np.pi / 2)
+
+
+def test_re_variation_is_a_catalogue_kind():
+    """The catalogue row, read here with tomllib, against the contact law's dre and slip."""
+    import math
+    import tomllib
+    from nu_exudyn import ContactLaw
+    from nu_exudyn.params.nonuniformity_data import catalogue_dir
+    row = tomllib.loads((catalogue_dir() / "catalogue.toml").read_text())["re_variation"]
+    a, ph = row["amplitude_mm"] * 1e-3, math.radians(row.get("phase_deg", 0.0))
+    assert a > 0
+    tyre = load_tyre("bias_ply")
+    law = ContactLaw(tyre, named_nonuniformity("re_variation", tyre))
+    Om = 50.0
+    for phi in (0.0, 0.8, 2.5, 4.1):
+        rc, drc, cfz, dre = law.inputs(phi)
+        assert dre == pytest.approx(a * math.sin(phi + ph), rel=1e-12, abs=1e-15)
+        assert (rc, drc, cfz) == (0.0, 0.0, tyre.CFz_N_per_m)
+        # eq. 4.4-4.5 at u = 0 and the nominal deflection: du/dt = -(V - Omega (re0 + dre))
+        V = Om * tyre.re0_m
+        assert law(phi, Om, V, tyre.axle_height_m, 0.0)[2] == pytest.approx(Om * a * math.sin(phi + ph), abs=1e-12)
