@@ -116,8 +116,16 @@ def compile_inputs(cfz0: float, rc_terms, cfz_terms, dre_terms):
             return rc, drc, cfz0, 0.0
         return inputs
     rc_eval = rc_eval or (lambda phi: (0.0, 0.0))
-    cfz_f = cfz_f or (lambda phi: 0.0)
-    dre_f = dre_f or (lambda phi: 0.0)
+    if dre_f is None:
+        def inputs(phi):
+            rc, drc = rc_eval(phi)
+            return rc, drc, cfz0 + cfz_f(phi), 0.0
+        return inputs
+    if cfz_f is None:
+        def inputs(phi):
+            rc, drc = rc_eval(phi)
+            return rc, drc, cfz0, dre_f(phi)
+        return inputs
 
     def inputs(phi):
         rc, drc = rc_eval(phi)
