@@ -16,7 +16,7 @@ import numpy as np
 
 from ..models.contact import ContactLaw
 from ..models.effects import RadialRunout, fitted_effects
-from ..models.effects.base import _wrap
+from ..models.effects.base import wrap_angle
 from ..models.linear import linearise_fixed_axle, order_phasors
 from ..models.nonuniformity import Nonuniformity
 
@@ -82,7 +82,7 @@ class Model:
         for j, rc in enumerate(self.runout):
             n = j + 1
             key, pkey = ("rc_m", "rc_phase_rad") if n == 1 else (f"rc_h{n}_m", f"rc_h{n}_phase_rad")
-            out[key], out[pkey] = float(abs(rc)), _wrap(np.angle(rc))
+            out[key], out[pkey] = float(abs(rc)), wrap_angle(np.angle(rc))
         for e, p in self.effects.items():
             out.update(_BY_NAME[e].fit_values(complex(p)))
         return out

@@ -129,13 +129,14 @@ class Effect:
     def fit_values(cls, p: complex) -> dict:
         """{amplitude key: |.|, phase key: rad} of the fitted amplitude p, in the effect's conventions."""
         a, ph = cls.fit_basis.keys
-        return {a: float(abs(p)), ph: _wrap(math.atan2(p.imag, p.real))}
+        return {a: float(abs(p)), ph: wrap_angle(math.atan2(p.imag, p.real))}
 
     def describe(self) -> str:
         return type(self).__name__
 
 
-def _wrap(a: float) -> float:
+def wrap_angle(a: float) -> float:
+    """a wrapped into [-pi, pi)."""
     return float((a + math.pi) % (2 * math.pi) - math.pi)
 
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .base import Effect, FitBasis, _wrap, register
+from .base import Effect, FitBasis, wrap_angle, register
 
 
 @register
@@ -48,7 +48,7 @@ class MassUnbalance(Effect):
     @classmethod
     def fit_values(cls, p: complex) -> dict:
         # the fitted phasor is m e exp(-i alpha), see the module docstring
-        return {"unbalance_kgm": float(abs(p)), "unbalance_phase_rad": _wrap(-math.atan2(p.imag, p.real))}
+        return {"unbalance_kgm": float(abs(p)), "unbalance_phase_rad": wrap_angle(-math.atan2(p.imag, p.real))}
 
     def describe(self) -> str:
         return f"unbalance {self.unbalance_kgm * 1e3:g} g m"
