@@ -15,9 +15,10 @@ from .params.vehicle import load_vehicle
 from .models.magic_formula import MagicFormulaTyre
 from .rigs.kc import KCRig, run_kc
 from .vehicle.assembly import FullVehicle
-from .studies import Study, STUDIES, get_study, run_study
+from .studies import Study, STUDIES, get_study
+from .pipeline.runner import simulate as run_study   # the studies' runner with the parallel executor
 
-__version__ = "0.1.0"
+from ._version import __version__
 
 __all__ = ["InputError", "TyreParams", "load_tyre", "tyre_names", "Harmonic", "RunoutProfile",
            "Nonuniformity", "ContactLaw", "FixedAxleRig", "SolverSettings", "steady_rolling",

@@ -54,7 +54,7 @@ def versions() -> dict:
     import exudyn
     import numpy
     import scipy
-    from .. import __version__
+    from .._version import __version__
     return {"nu_exudyn": __version__, "source": source_hash(), "exudyn": exudyn.__version__,
             "numpy": numpy.__version__, "scipy": scipy.__version__, "python": "%d.%d" % sys.version_info[:2]}
 

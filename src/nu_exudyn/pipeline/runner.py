@@ -8,8 +8,10 @@ import pandas as pd
 from ..output import atomic_dir, write_json
 from ..params.tyre import load_tyre
 from ..studies import get_study, run_study
+from ..studies.kinds import kind_of
 from ..studies.run import study_summary
 from .cache import ResultCache, cache_key
+from .executor import map_points
 
 
 @dataclass
@@ -45,7 +47,9 @@ def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | No
     else:
         t0 = time.time()
         df = run_study(study, quick=quick, jobs=jobs, tyre=tyre,
-                       progress=progress.points(study.name) if progress else None, inputs=inputs)
+                       progress=progress.points(study.name) if progress else None,
+                       inputs=dependency_tables(study, quick, jobs, tyre, cache, refresh, progress, inputs),
+                       map_points=map_points)
         wall = round(time.time() - t0, 2)
         if cache is not None and (df["status"] == "ok").all():
             cache.put(key, df, {"study": study.name, "quick": quick, "wall_s": wall, "parts": parts})
@@ -55,6 +59,23 @@ def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | No
                     "tyre_description": params.description, "wall_s": wall, "cached": hit is not None,
                     "cache_key": key})
     return StudyRun(study, df, summary, hit is not None, key)
+
+
+def dependency_tables(study, quick, jobs=None, tyre=None, cache=None, refresh=False, progress=None,
+                      inputs=None) -> dict:
+    """The tables of the studies ``study`` depends on: from ``inputs`` (finished in this run), else
+    through :func:`run_cached` with the same cache and refresh (``--cache-dir``, ``--no-cache``)."""
+    tables = dict(inputs or {})
+    for name in kind_of(study).depends_on(study):
+        if name not in tables:
+            tables[name] = run_cached(get_study(name), quick, jobs, tyre, cache, refresh, progress, tables).df
+    return tables
+
+
+def simulate(study, quick: bool = False, jobs=None, tyre=None, progress=None, inputs=None):
+    """:func:`nu_exudyn.studies.run_study` with the pipeline's executor (``jobs`` processes or a dask
+    backend; failed points become rows): the front door's ``run_study``."""
+    return run_study(study, quick, jobs, tyre, progress, inputs, map_points=map_points)
 
 
 def write_study(out: Path, run: StudyRun) -> Path:

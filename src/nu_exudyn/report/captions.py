@@ -2,10 +2,15 @@
 nonlinear rig, failed points and the thesis's numbers beside ours."""
 import numpy as np
 
+from ..studies.kinds import kind_of
 from .columns import axes, curves, label_of, linear_pairs, unit_of
+from .figures_manoeuvres import manoeuvre_caption
+from .figures_vehicle import campbell_caption, conclusions_caption
 
 PREFERRED = ("Fx_pp_N", "Fz_pp_N")
-MAX_CURVES = 4                          # beyond this a caption summarises instead of listing each curve      # what a reader of a force-variation figure looks for first
+MAX_CURVES = 4                          # beyond this a caption summarises instead of listing each curve
+#: the captions a study kind names (``StudyKind.caption``): tables that are not a curve over speed
+CAPTIONS = {"vehicle_campbell": campbell_caption, "conclusions": conclusions_caption, "manoeuvre": manoeuvre_caption}
 
 
 def _fmt(v) -> str:
@@ -61,9 +66,9 @@ def caption(df, study, summary: dict, comparisons: list) -> str:
     x, groups = axes(df)
     parts = [f"{redoes(study.figure)}, with tyre set {summary.get('tyre', study.tyre)} over "
              f"{len(df)} operating points"]
-    from .figures_vehicle import CAPTIONS    # studies whose table is not a curve over speed say their own
-    if study.kind in CAPTIONS and len(ok):
-        parts += CAPTIONS[study.kind](ok, summary)
+    own = kind_of(study).caption
+    if own and len(ok):
+        parts += CAPTIONS[own](ok, summary)
     elif x is not None and len(ok):
         pairs = [p for p in linear_pairs(ok) if unit_of(p[0]) != "rad"]   # phases: no spans, no % apart
         cols = [c for c in PREFERRED if c in ok.columns] + [p[0] for p in pairs]

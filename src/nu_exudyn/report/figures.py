@@ -1,15 +1,13 @@
-"""Thesis-style figures of study tables. Each function takes the table, returns the Figure, never shows."""
-import matplotlib
+"""Thesis-style figures of study tables. Each function takes the table, returns the Figure, never shows.
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-NONLINEAR = dict(marker="o", ms=3, lw=0, color="C0", label="nonlinear (Exudyn rig)")
-LINEAR = dict(ls="--", lw=1.5, color="C3", label="linearised (thesis eq.)")
-
-
-def _ok(df):
-    return df[df["status"] == "ok"]
+This module holds the fixed-axle figures and the registry of every figure by the name a study kind
+declares (``StudyKind.figure``); the shared plotting helpers are in :mod:`.plotting`.
+"""
+from ..studies.kinds import kind_of
+from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
+from .figures_models import FIGURES as MODEL_FIGURES
+from .figures_vehicle import FIGURES as VEHICLE_FIGURES
+from .plotting import LINEAR, NONLINEAR, failed_note as _failed_note, ok_rows as _ok, plt, save  # noqa: F401 - save: callers import it here
 
 
 def fixed_axle_sweep(df, study, summary):
@@ -72,22 +70,9 @@ def frf_runout(df, study, summary):
     return fig
 
 
-def _failed_note(ax, df):
-    n = int((df["status"] != "ok").sum())
-    if n:
-        ax.text(0.01, 0.02, f"{n} point(s) failed: see data.csv", transform=ax.transAxes, fontsize=8, color="red")
-
-
-FIGURES = {"fixed_axle_sweep": fixed_axle_sweep, "frf_axle_height": frf_axle_height, "frf_runout": frf_runout}
+FIGURES = {"fixed_axle_sweep": fixed_axle_sweep, "frf_axle_height": frf_axle_height, "frf_runout": frf_runout,
+           **MODEL_FIGURES, **VEHICLE_FIGURES, **MANOEUVRE_FIGURES}
 
 
 def study_figure(df, study, summary):
-    from .figures_models import FIGURES as MODEL_FIGURES   # lazy: those modules build on this one
-    from .figures_vehicle import FIGURES as VEHICLE_FIGURES
-    from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
-    return {**FIGURES, **MODEL_FIGURES, **VEHICLE_FIGURES, **MANOEUVRE_FIGURES}[study.kind](df, study, summary)
-
-
-def save(fig, path):
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    return FIGURES[kind_of(study).figure](df, study, summary)

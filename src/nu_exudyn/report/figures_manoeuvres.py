@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .figures import plt
+from .plotting import plt
 
 COLOURS = {"unloaded": "C0", "loaded": "C3"}
 STYLES = {"": "-", "compliant": "-", "rigid": "--", "front_to_rear": "-", "at_cog": "--", "100": "-", "40": "-",

@@ -1,5 +1,22 @@
 """Figures that compare tyre bodies and vehicle models (beyond the thesis's own figures)."""
-from .figures import _failed_note, _ok, plt
+from ..analysis.wheel_orders import ORDERS, Resonance, find
+from .plotting import failed_note as _failed_note, ok_rows as _ok, plt
+
+
+def _resonances(summary) -> list[Resonance]:
+    return [Resonance.from_dict(d) for d in summary.get("resonances", [])]
+
+
+def _ring_crossings(summary) -> list[tuple]:
+    """(freq_hz, order, speed_kmh) where a wheel order meets a ring mode below the study's top speed;
+    the two translation modes are one frequency (the ring is axisymmetric), drawn once."""
+    seen, out = set(), []
+    for r in _resonances(summary):
+        if round(r.freq_hz, 3) in seen:
+            continue
+        seen.add(round(r.freq_hz, 3))
+        out += [(r.freq_hz, n, r.speed_kmh(n)) for n in ORDERS if r.speed_kmh(n) <= summary.get("v_max_kmh", 0.0)]
+    return out
 
 
 def fixed_axle_tyre_models(df, study, summary):
@@ -14,10 +31,10 @@ def fixed_axle_tyre_models(df, study, summary):
         axes[1].plot(sub["speed_kmh"], sub["Fz_pp_N"], label=f"{model}: peak-to-peak", **st)
         axes[1].plot(sub["speed_kmh"], 2 * sub["Fz_h1_N"], ls="--", color=st.get("color"),
                      label=f"{model}: 2 x first harmonic")
-    for c in summary.get("ring_resonance_speeds", []):
+    for freq, order, v in _ring_crossings(summary):
         for ax in axes:
-            ax.axvline(c["speed_kmh"], color="grey", lw=0.7, ls=":")
-        axes[1].text(c["speed_kmh"], axes[1].get_ylim()[0], f" {c['freq_hz']:.0f} Hz, order {c['order']}",
+            ax.axvline(v, color="grey", lw=0.7, ls=":")
+        axes[1].text(v, axes[1].get_ylim()[0], f" {freq:.0f} Hz, order {order}",
                      rotation=90, fontsize=7, va="bottom", color="grey")
     axes[0].set_ylabel("Fx on the rim [N]")
     axes[1].set_ylabel("Fz on the rim [N]")
@@ -39,6 +56,7 @@ def chapter5(df, study, summary):
     ok = _ok(df)
     line = {"single_point": "-", "rigid_ring": "--"}
     variants = list(dict.fromkeys(zip(df["nonuniformity"], df["phase_rad"].fillna(-1.0))))
+    res = _resonances(summary)
     for col, model in enumerate(models):
         sub = ok[ok["model"] == model]
         for k, (name, phase) in enumerate(variants):
@@ -47,17 +65,16 @@ def chapter5(df, study, summary):
                 for row, key in enumerate(("Fx_amp_N", "Fz_amp_N")):
                     axes[row, col].plot(part["speed_kmh"], part[key], ls=line.get(tm, ":"), color=f"C{k}",
                                         marker=".", ms=3, label=f"{label_nu} ({tm})")
-        for tm in study.tyre_models:
-            for label in ("bounce", "wheel_hop"):
-                v = summary.get(f"quarter_car_{tm}_{label}_speed_kmh")
-                if model == "full_vehicle":      # the car's own modes: body bounce, front wheel hop
-                    v = summary.get(f"full_vehicle_{'body_bounce' if label == 'bounce' else 'front_wheel_hop'}"
-                                    "_speed_kmh")
-                if v is not None and tm == study.tyre_models[0]:
-                    for row in (0, 1):
-                        axes[row, col].axvline(v, color="grey", lw=0.7, ls=":")
-                    axes[1, col].text(v, 0, f" {label.replace('_', ' ')} {v:.0f} km/h", rotation=90,
-                                      fontsize=7, color="grey", va="bottom")
+        for label, car_mode in (("bounce", "body bounce"), ("wheel hop", "front wheel hop")):
+            # the full car's own modes; the quarter car's (first tyre body) on the other columns
+            r = (find(res, "full_vehicle", car_mode) if model == "full_vehicle"
+                 else find(res, "quarter_car", label, study.tyre_models[0]))
+            if r is not None:
+                v = r.speed_kmh(1)
+                for row in (0, 1):
+                    axes[row, col].axvline(v, color="grey", lw=0.7, ls=":")
+                axes[1, col].text(v, 0, f" {label} {v:.0f} km/h", rotation=90, fontsize=7, color="grey",
+                                  va="bottom")
         axes[0, col].set_title(f"{model.replace('_', ' ')}: forces at the wheel-hub joint", fontsize=9)
         axes[0, col].set_ylabel("Fx amplitude [N]")
         axes[1, col].set_ylabel("Fz amplitude [N]")
@@ -97,8 +114,9 @@ def ch5_accelerations(df, study, summary):
     for ax, (col, ylabel) in zip(axes.flat, _ACC_PANELS):
         ax.set_ylabel(ylabel, fontsize=8)
         ax.set_ylim(bottom=0)
-        for name in ("body_bounce", "body_pitch", "front_wheel_hop"):
-            v = summary.get(f"full_vehicle_{name}_speed_kmh")
+        for name in ("body bounce", "body pitch", "front wheel hop"):
+            r = find(_resonances(summary), "full_vehicle", name)
+            v = r.speed_kmh(1) if r is not None else None
             if v is not None and v <= 150:
                 ax.axvline(v, color="grey", lw=0.7, ls=":")
     for ax in axes[1]:

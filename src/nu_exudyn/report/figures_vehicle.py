@@ -5,7 +5,8 @@ import math
 from matplotlib.ticker import NullFormatter
 import numpy as np
 
-from .figures import plt
+from ..analysis.wheel_orders import crossing_speed_kmh, order_frequency_hz
+from .plotting import plt
 
 VERDICT_COLOURS = {"holds": "C2", "does not hold": "C3", "not evaluated": "0.6"}
 
@@ -35,7 +36,7 @@ def campbell(modes, re_m: float, v_max_kmh: float, orders=(1, 2, 3, 4), ax=None,
     f_lo, f_hi = 0.6 * min(freqs), 1.5 * max(freqs)
     v = np.geomspace(v_min_kmh, v_max_kmh, 200)
     for n in orders:
-        ax.plot(v, n * (v / 3.6) / (2 * math.pi * re_m), color=f"C{n - 1}", lw=1.5, label=f"wheel order {n}")
+        ax.plot(v, order_frequency_hz(v, n, re_m), color=f"C{n - 1}", lw=1.5, label=f"wheel order {n}")
     label_y = 10 ** _spread([math.log10(f) for f in freqs], 0.035) if modes else []
     written = []
     for k, ((label, f), y) in enumerate(zip(modes, label_y)):
@@ -44,7 +45,7 @@ def campbell(modes, re_m: float, v_max_kmh: float, orders=(1, 2, 3, 4), ax=None,
                     va="center", ha="left", color="0.2", annotation_clip=False,
                     arrowprops=dict(arrowstyle="-", color="0.6", lw=0.5))
         for n in orders:
-            vc = 2 * math.pi * f * re_m / n * 3.6
+            vc = crossing_speed_kmh(f, n, re_m)
             if v_min_kmh <= vc <= v_max_kmh:
                 ax.plot(vc, f, "o", ms=3.5, color=f"C{n - 1}")
                 if all(abs(math.log(vc / w)) > 0.04 or abs(math.log(f / g)) > 0.04 for w, g in written):
@@ -73,7 +74,7 @@ def _mode_label(r):
 
 
 def vehicle_campbell(df, study, summary):
-    modes = [(_mode_label(m), m["freq_hz"]) for m in summary.get("campbell_modes", [])]
+    modes = [(_mode_label(m), m["freq_hz"]) for m in summary.get("resonances", [])]
     fig, ax = plt.subplots(figsize=(9, 5.5))
     campbell(modes, summary["re_m"], max(study.speeds_kmh), tuple(summary.get("orders", (1, 2, 3, 4))), ax=ax)
     ax.set_title(f"{study.title}\n(re = {summary['re_m']:.4f} m; dots: crossings, numbers: their speeds in km/h)",
@@ -114,8 +115,8 @@ def campbell_caption(df, summary) -> list[str]:
     ok = df[(df["status"] == "ok") & df["in_range"].astype(bool)]
     parts = [f"wheel orders {', '.join(str(o) for o in summary.get('orders', []))} of a tyre with effective "
              f"rolling radius {summary.get('re_m', float('nan')):.4f} m against "
-             f"{len(summary.get('campbell_modes', []))} eigenfrequencies"]
-    for m in summary.get("campbell_modes", []):
+             f"{len(summary.get('resonances', []))} eigenfrequencies"]
+    for m in summary.get("resonances", []):
         hit = ok[(ok["model"] == m["model"]) & (ok["tyre_model"] == m["tyre_model"]) & (ok["mode"] == m["mode"])]
         speeds = ", ".join(f"order {int(r.order)} at {r.speed_kmh:.0f} km/h" for r in hit.itertuples())
         parts.append(f"{_mode_label(m)} {m['freq_hz']:.2f} Hz: " + (speeds or "no order meets it below "
@@ -152,7 +153,3 @@ def conclusions_caption(df, summary) -> list[str]:
         parts.append(f"{claim} ({sub['source'].iloc[0]}): " + "; ".join(text))
     return parts
 
-
-CAPTIONS = {"vehicle_campbell": campbell_caption, "conclusions": conclusions_caption}
-from .figures_manoeuvres import manoeuvre_caption  # noqa: E402 - issue 7; that module builds on figures.py only
-CAPTIONS["manoeuvre"] = manoeuvre_caption

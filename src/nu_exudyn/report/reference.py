@@ -5,12 +5,12 @@ Which of our numbers answers a reference row: a study's summary key equal to the
 written before that convention. Tolerances are data here: a stated "around"/"approximately" value
 gets the wider one.
 """
-import csv
 from dataclasses import dataclass
 import math
 import re
 
-from ..paths import vehicle_dir
+from ..analysis.wheel_orders import Resonance
+from ..studies.thesis_reference import load_reference  # noqa: F401 - the report's callers import it here
 
 REL_TOL = 0.05            # a plainly stated number
 REL_TOL_APPROX = 0.10     # "around", "approximately", "about"
@@ -24,13 +24,27 @@ COUNTERPARTS = {
         ("frf-axle-height", "linear_peak_hz_at_10mps", "eq. 4.26, 10 m/s"),
         ("frf-axle-height", "linear_peak_hz_at_40mps", "eq. 4.26, 40 m/s"),
     ],
-    **{ref: [("ch5-runout", f"quarter_car_{tm}_{key}", f"quarter car, {tm.replace('_', '-')} tyre")
-             for tm in ("single_point", "rigid_ring")]
-       for ref, key in [("ch5_bounce_freq", "bounce_hz"), ("ch5_bounce_speed", "bounce_speed_kmh"),
-                        ("ch5_wheel_hop_freq", "wheel_hop_hz"), ("ch5_wheel_hop_speed", "wheel_hop_speed_kmh")]},
     "ch5_cfza": [("ch5-stiffness", "cfza_for_180N_N_per_m", "CFza giving 180 N on the fixed axle"),
                  ("ch5-phase", "cfza_for_180N_N_per_m", "CFza giving 180 N on the fixed axle")],
 }
+
+# ref id -> (study, model, mode, what): answered by the study's typed resonance records, each tyre body
+RESONANCES = {
+    "ch5_bounce_freq": ("ch5-runout", "quarter_car", "bounce", "freq_hz"),
+    "ch5_bounce_speed": ("ch5-runout", "quarter_car", "bounce", "speed_kmh"),
+    "ch5_wheel_hop_freq": ("ch5-runout", "quarter_car", "wheel hop", "freq_hz"),
+    "ch5_wheel_hop_speed": ("ch5-runout", "quarter_car", "wheel hop", "speed_kmh"),
+}
+
+
+def _from_resonances(study, summary, ref_id) -> list:
+    if ref_id not in RESONANCES or RESONANCES[ref_id][0] != study.name:
+        return []
+    _, model, mode, what = RESONANCES[ref_id]
+    records = [Resonance.from_dict(d) for d in summary.get("resonances", [])]
+    return [(f"{model.replace('_', ' ')}, {r.tyre_model.replace('_', '-')} tyre",
+             r.freq_hz if what == "freq_hz" else r.speed_kmh(1))
+            for r in records if r.model == model and r.mode == mode]
 
 
 @dataclass(frozen=True)
@@ -55,12 +69,6 @@ class Comparison:
     @property
     def rel_dev(self) -> float:
         return abs(self.ours - self.thesis) / abs(self.thesis) if self.thesis else abs(self.ours)
-
-
-def load_reference(path=None) -> list[dict]:
-    path = path or vehicle_dir() / "thesis_reference.csv"
-    with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
 
 
 _FIG = re.compile(r"(Figs?\.|Figures?|Tables?)\s*([A-Z0-9][0-9.,\s\-–and]*)", re.I)
@@ -105,6 +113,7 @@ def comparisons_for(study, summary: dict, rows: list[dict], df=None) -> list[Com
         ours = [(k.split("@", 1)[1] if "@" in k else "", summary[k]) for k in summary
                 if k == row["id"] or k.startswith(row["id"] + "@")]
         ours += _from_table(df, row)
+        ours += _from_resonances(study, summary, row["id"])
         ours += [(label, summary[key]) for name, key, label in COUNTERPARTS.get(row["id"], [])
                  if name == study.name and key in summary]
         if not ours and not (figs & cited(row["source"])):

@@ -112,8 +112,9 @@ def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unload
     return out
 
 
-def full_vehicle_resonances(tyre: str, case: str = "unloaded") -> dict:
-    """The rolling car's named eigenfrequencies and the speeds where wheel order 1 meets them."""
+def full_vehicle_resonances(tyre: str, case: str = "unloaded") -> list:
+    """The rolling car's named eigenfrequencies as typed records (their wheel-order speeds follow)."""
+    from ..analysis.wheel_orders import Resonance
     from ..models.contact import ContactLaw
     from ..params.tyre import load_tyre
     from ..vehicle.assembly import FullVehicle
@@ -121,9 +122,4 @@ def full_vehicle_resonances(tyre: str, case: str = "unloaded") -> dict:
     fv = FullVehicle(case=case, tyre=tyre, rolling=True, preload=_preload(case))
     fv.static_equilibrium()
     re = ContactLaw(load_tyre(tyre)).re0_m
-    out = {}
-    for name, f in modes(fv).items():
-        key = name.replace(" ", "_")
-        out[f"full_vehicle_{key}_hz"] = f
-        out[f"full_vehicle_{key}_speed_kmh"] = 2 * math.pi * f * re * 3.6
-    return out
+    return [Resonance("full_vehicle", "point_spring", name, float(f), re) for name, f in modes(fv).items()]

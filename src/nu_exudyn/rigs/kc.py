@@ -26,6 +26,7 @@ from ..vehicle.build import Builder
 from ..vehicle.corner import wheel_attitude
 from ..vehicle.mcpherson import McPhersonAxle
 from ..vehicle.multilink import MultilinkAxle
+from ..vehicle.solver import static_settings  # noqa: F401 - moved below the rigs; callers import it here too
 from ..vehicle.strut import LEFT, RIGHT
 
 G = 9.81
@@ -33,21 +34,6 @@ AXLES = {"front": McPhersonAxle, "rear": MultilinkAxle}
 TESTS = ("bounce", "roll", "lateral", "longitudinal", "turning")
 #: the lateral compliance steer each axle reports, in the direction the thesis wants (p. 27)
 LATERAL_TOE = {"front": "toe-out per lateral force", "rear": "toe-in per lateral force"}
-
-
-def static_settings() -> exu.SimulationSettings:
-    """Fresh, quiet static-solver settings. System-wide differentiation puts the anti-roll coupling
-    (one strut's force depends on the other's length) into the Jacobian."""
-    ss = exu.SimulationSettings()
-    st = ss.staticSolver
-    st.verboseMode = 0
-    st.useLoadFactor = False          # the strut preload is not ramped, so neither are the pad loads
-    st.newton.relativeTolerance = 1e-10
-    st.newton.absoluteTolerance = 1e-12
-    st.newton.maxIterations = 50
-    st.newton.numericalDifferentiation.doSystemWideDifferentiation = True
-    ss.solution.file.write = False
-    return ss
 
 
 @dataclass(frozen=True)

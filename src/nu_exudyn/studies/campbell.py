@@ -9,29 +9,15 @@ The full car's modes are those of the rolling car (weak horizontal tyre springs)
 equilibrium (``vehicle.eigen.modes``); the quarter car's are its bounce and wheel-hop modes for each
 tyre body.
 """
-import math
-
 import pandas as pd
 
+from ..analysis.wheel_orders import ORDERS, Resonance, crossing_speed_kmh, order_frequency_hz  # noqa: F401 - re-exported
 from ..models.contact import ContactLaw
 from ..models.nonuniformity import Nonuniformity
 from ..params.tyre import TyreParams
+from .resonances import quarter_car_resonances, summary_of
 
-ORDERS = (1, 2, 3, 4)
-KMH = 3.6
-#: the quarter car's named modes (summary keys of ``run.quarter_car_resonances``) and their names here
-QUARTER_CAR_MODES = {"bounce": "bounce", "wheel_hop": "wheel hop"}
 FULL_CAR_TYRE = "point_spring"      # the tyre of the full car's eigen-analysis (vehicle.assembly)
-
-
-def order_frequency_hz(speed_kmh, order: int, re_m: float):
-    """Frequency [Hz] of wheel order ``order`` at forward speed ``speed_kmh``: n V / (2 pi re)."""
-    return order * (speed_kmh / KMH) / (2 * math.pi * re_m)
-
-
-def crossing_speed_kmh(freq_hz: float, order: int, re_m: float) -> float:
-    """Speed [km/h] at which wheel order ``order`` meets a mode of frequency ``freq_hz``."""
-    return 2 * math.pi * freq_hz * re_m / order * KMH
 
 
 def crossings(modes, re_m: float, v_max_kmh: float, orders=ORDERS) -> list[dict]:
@@ -44,11 +30,12 @@ def crossings(modes, re_m: float, v_max_kmh: float, orders=ORDERS) -> list[dict]
     return rows
 
 
+def _row(r: Resonance) -> dict:
+    return {"model": r.model, "tyre_model": r.tyre_model, "mode": r.mode, "freq_hz": r.freq_hz}
+
+
 def quarter_car_modes(params: TyreParams, tyre_models) -> list[dict]:
-    from .run import quarter_car_resonances
-    res = quarter_car_resonances(params, tyre_models)
-    return [{"model": "quarter_car", "tyre_model": tm, "mode": name, "freq_hz": res[f"quarter_car_{tm}_{key}_hz"]}
-            for tm in tyre_models for key, name in QUARTER_CAR_MODES.items()]
+    return [_row(r) for r in quarter_car_resonances(params, tyre_models)]
 
 
 def full_car_modes(tyre) -> list[dict]:
@@ -81,14 +68,9 @@ def run_campbell(study, params: TyreParams, tyre=None) -> pd.DataFrame:
 
 
 def campbell_summary(df: pd.DataFrame) -> dict:
-    """Modes for the figure; each mode's frequency and order-1 speed as scalars."""
+    """The modes (typed records, the table's order-1 rows) for the figure, with their scalar view."""
     ok = df[df["status"] == "ok"]
     first = ok[ok["order"] == 1]
-    out = {"campbell_modes": [{"model": r.model, "tyre_model": r.tyre_model, "mode": r.mode, "freq_hz": float(r.freq_hz)}
-                              for r in first.itertuples()],
-           "re_m": float(ok["re_m"].iloc[0]) if len(ok) else float("nan"), "orders": list(ORDERS)}
-    for r in first.itertuples():
-        name = f"{r.model}_{r.tyre_model}_{r.mode.replace(' ', '_')}"
-        out[f"{name}_hz"] = float(r.freq_hz)
-        out[f"{name}_order1_speed_kmh"] = float(r.speed_kmh)
-    return out
+    records = [Resonance(r.model, r.tyre_model, r.mode, float(r.freq_hz), float(r.re_m)) for r in first.itertuples()]
+    return {**summary_of(records), "re_m": float(ok["re_m"].iloc[0]) if len(ok) else float("nan"),
+            "orders": list(ORDERS)}

@@ -8,11 +8,8 @@ from dataclasses import dataclass, field
 from ..errors import InputError
 from ..models.nonuniformity import Nonuniformity
 from ..params.tyre import resolve_tyre_path
-
-
-def _grid(start, stop, step):
-    n = int(round((stop - start) / step))
-    return tuple(round(start + i * step, 9) for i in range(n + 1))
+from .kinds.base import grid_range as _grid
+from .manoeuvres import manoeuvre_specs
 
 
 @dataclass(frozen=True)
@@ -20,7 +17,7 @@ class Study:
     name: str
     figure: str                   # thesis figure(s) it redoes
     title: str
-    kind: str                     # fixed_axle_sweep | frf_axle_height | frf_runout
+    kind: str                     # a key of kinds.KINDS: the code that runs it
     tyre: str
     nonuniformity: Nonuniformity = field(default_factory=Nonuniformity)
     inertia: str = "nonuniformity"          # which Iw of the tyre set: nonuniformity | axle_height
@@ -38,32 +35,18 @@ class Study:
     depends_on: tuple = ()                  # studies whose tables this one reads (conclusions)
 
     def grid(self, quick: bool):
-        if self.kind == "manoeuvre":           # issue 7: the validation manoeuvres (studies/manoeuvres.py)
-            from .manoeuvres import manoeuvre_grid
-            return manoeuvre_grid(self, quick)
-        if self.kind == "frf_axle_height":
-            freqs = self.quick_freqs_hz if quick else self.freqs_hz
-            return [(v, f) for v in self.speeds_mps for f in freqs]
-        speeds = list(self.quick_speeds_kmh if quick else self.speeds_kmh)
-        if self.kind == "fixed_axle_tyre_models":
-            return [(m, v) for m in self.tyre_models for v in speeds]
-        if self.kind in ("vehicle_campbell", "conclusions", "ch5_accelerations"):
-            return list(self.models or self.depends_on)
-        if self.kind == "chapter5":
-            # the full car: single-point tyre on the front-left wheel, its own (5 km/h) speed grid
-            fv = list(_FV_QUICK if quick else _FV_SPEEDS)
-            return [(model, tm, name, ph, v) for model in self.models for tm in self.tyre_models
-                    if model != "full_vehicle" or tm == "single_point"
-                    for name in self.nonuniformity_names for ph in self.phases_rad
-                    for v in (fv if model == "full_vehicle" else speeds)]
-        return speeds
+        """The operating points; the kind (``kinds.kind_of``) says what they are."""
+        from .kinds import kind_of
+        return kind_of(self).grid(self, quick)
 
     def parameter_files(self, tyre=None) -> tuple:
         """The data files this study reads; their contents are part of its cache key.
 
         ``tyre`` is the override the runner was given. A study that reads more (vehicle data, a
-        measured profile) must list those files here too, or editing them would not rerun it.
+        measured profile) must list those files here (or its kind's ``files``), or editing them would
+        not rerun it.
         """
+        from .kinds import kind_of
         files = [resolve_tyre_path(tyre or self.tyre)]
         if self.nonuniformity_names:
             from ..params.nonuniformity_data import catalogue, catalogue_dir
@@ -72,7 +55,7 @@ class Study:
             for name in {p.strip() for n in self.nonuniformity_names for p in n.split("+")}:
                 if "file" in cat.get(name, {}):
                     files.append(catalogue_dir() / cat[name]["file"])
-        if self.kind == "kc" or "full_vehicle" in self.models:
+        if "full_vehicle" in self.models:
             from ..paths import vehicle_dir
             files += [vehicle_dir() / "bmw_e39.toml", vehicle_dir() / "dampers" / "front_mcpherson.csv",
                       vehicle_dir() / "dampers" / "rear_multilink.csv"]
@@ -84,10 +67,9 @@ class Study:
             damper = tomllib.loads(qc.read_text()).get("values", {}).get("damper")
             if isinstance(damper, str):
                 files.append(vehicle_dir() / "dampers" / f"{damper}.csv")
-        if self.kind == "manoeuvre":
-            from .manoeuvres import manoeuvre_files
-            files += manoeuvre_files(self)
-        for name in self.depends_on:
+        kind = kind_of(self)
+        files += kind.files(self)
+        for name in kind.depends_on(self):
             files += STUDIES[name].parameter_files(tyre)
         return tuple(dict.fromkeys(files))
 
@@ -99,8 +81,6 @@ _CH5_SPEEDS = _grid(1.0, 20.0, 1.0) + _grid(25.0, 150.0, 5.0)
 _CH5_SPEEDS_COARSE = _grid(2.0, 20.0, 2.0) + _grid(25.0, 150.0, 5.0)
 _CH5_QUICK = (30.0, 80.0, 140.0)
 _CH5_MODELS = ("fixed_axle", "quarter_car", "full_vehicle")
-_FV_SPEEDS = _grid(5.0, 150.0, 5.0)      # issue 6: 0-150 km/h at 5 km/h (a car at 0 km/h does not roll)
-_FV_QUICK = (80.0,)          # the wheel-hop speed: one full-car point per curve in quick runs
 _TYRE_MODELS = ("single_point", "rigid_ring")
 
 
@@ -165,9 +145,8 @@ STUDIES = {s.name: s for s in [
           depends_on=("ch5-runout", "ch5-stiffness", "ch5-peak", "ch5-harmonic", "ch5-phase", "campbell")),
 ]}
 
-
-from .manoeuvres import manoeuvre_studies  # noqa: E402 - it builds on Study above
-STUDIES.update({s.name: s for s in manoeuvre_studies()})
+STUDIES.update({name: Study(name=name, figure=figure, title=title, kind="manoeuvre", tyre="radial_vehicle")
+                for name, (figure, title) in manoeuvre_specs().items()})
 
 
 def get_study(name: str) -> Study:

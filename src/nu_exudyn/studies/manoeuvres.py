@@ -14,7 +14,6 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from .definitions import Study
 from . import manoeuvre_tests as mt
 
 LOAD_STATES = ("unloaded", "loaded")
@@ -89,9 +88,9 @@ THESIS_KEYS = {
 }
 
 
-def manoeuvre_studies() -> list:
-    return [Study(name=name, figure=spec.figure, title=spec.title, kind=KIND, tyre="radial_vehicle")
-            for name, spec in _TESTS.items()]
+def manoeuvre_specs() -> dict:
+    """study name -> (figure, title): the catalogue (definitions.py) makes a ``manoeuvre`` study of each."""
+    return {name: (spec.figure, spec.title) for name, spec in _TESTS.items()}
 
 
 def manoeuvre_grid(study, quick: bool) -> list:
@@ -130,10 +129,10 @@ def _variant(point) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
-def run_manoeuvre_study(study, quick: bool, jobs=None, progress=None) -> pd.DataFrame:
-    from .executor import map_points
-    grid = manoeuvre_grid(study, quick)
-    results = map_points(_Point(study.name, quick), grid, jobs, study.name, progress)
+def run_manoeuvre_study(study, ctx) -> pd.DataFrame:
+    """The study's long table; ``ctx`` (kinds.RunContext) runs the points."""
+    grid = manoeuvre_grid(study, ctx.quick)
+    results = ctx.points(_Point(study.name, ctx.quick), grid, study.name)
     records = []
     for point, r in zip(grid, results):
         base = {"load_state": point[0], "variant": _variant(point), "status": r["status"], "error": r["error"]}
@@ -163,7 +162,7 @@ def _thesis_value(study_name, quantity, load_state, variant):
     ids = THESIS_KEYS.get((study_name, quantity))
     if not ids or load_state != "unloaded" or not _comparable(study_name, variant):
         return math.nan
-    from ..report.reference import load_reference
+    from .thesis_reference import load_reference
     rows = {r["id"]: r for r in load_reference()}
     return float(rows[ids[0]]["value"]) if ids[0] in rows else math.nan
 

@@ -45,7 +45,7 @@ class FullVehicle:
         :mod:`.rolling` are added instead). ``tyre_free_radius_m``: set the point springs' offset so
         that their force is CFz (rf0 - r), the vertical law of the rolling tyre, instead of carrying the
         design load at the design position (so the standing car settles where the rolling one would)."""
-        from ..rigs.kc import KCRig   # the K&C rig sets the strut preloads (kerb position)
+        from ..rigs.kc import KCRig   # the K&C rig sets the strut preloads (kerb position); see the import contract
         self.vehicle = car = vehicle if vehicle is not None else load_vehicle()
         self.case = case
         m = car.mass_case(case)
@@ -85,7 +85,7 @@ class FullVehicle:
 
     def static_equilibrium(self) -> dict:
         """Settle onto the tyres (wheels braked); corner loads [N] and ride-height changes [m]."""
-        from ..rigs.kc import static_settings
+        from .solver import static_settings
         ss = static_settings()
         if not self.mbs.SolveStatic(ss):
             raise RuntimeError("full vehicle: static equilibrium not found")
@@ -101,7 +101,7 @@ class FullVehicle:
         return out
 
     def degrees_of_freedom(self) -> dict:
-        from ..rigs.kc import static_settings
+        from .solver import static_settings
         return exu.solver.ComputeSystemDegreeOfFreedom(self.mbs, simulationSettings=static_settings())
 
     def free_vibration(self, t_end_s=2.0, step_s=1e-3, body_velocity_mps=(0.0, 0.0, 0.1), sparse=True):
@@ -110,7 +110,7 @@ class FullVehicle:
         import time as _time
         from exudyn.itemInterface import SensorBody
         from ..results import Result
-        from ..rigs.kc import static_settings
+        from .solver import static_settings
         mbs = self.mbs
         sensors = {q: mbs.AddSensor(SensorBody(bodyNumber=self.chassis, outputVariableType=t,
                                                storeInternal=True, writeToFile=False))

@@ -8,7 +8,7 @@ an axle's unsprung bodies (wheel hop, the wheels and hubs of that axle in phase)
 import exudyn as exu
 import numpy as np
 
-from ..rigs.kc import static_settings
+from .solver import static_settings
 
 
 def _rotation_rows(i0):

@@ -1,0 +1,78 @@
+"""What a study kind declares: its grid, how it runs (points, table), its summary, the files it reads,
+its figure, caption and the report part it belongs to.
+
+A study (``definitions.Study``) is frozen data naming its kind; the kind is the code. Nothing outside
+``studies/kinds`` asks a study which kind it is: it asks the kind (``kind_of(study)``).
+"""
+from dataclasses import dataclass, field
+from typing import Callable
+
+import pandas as pd
+
+from ...params.tyre import TyreParams
+
+KMH = 1 / 3.6
+
+
+def grid_range(start, stop, step) -> tuple:
+    """start, start + step, ..., stop (rounded to 1e-9 so that grid values print and compare cleanly)."""
+    n = int(round((stop - start) / step))
+    return tuple(round(start + i * step, 9) for i in range(n + 1))
+
+
+@dataclass(frozen=True)
+class RunContext:
+    """What the caller hands a kind for one run. ``map_points(fn, grid, jobs, label, progress)`` runs
+    operating points (the pipeline's executor: processes or dask; failed points become rows with
+    status/error); ``inputs`` are the finished tables of the studies it depends on, by name."""
+    quick: bool
+    map_points: Callable
+    jobs: object = None
+    tyre: str | None = None
+    progress: Callable | None = None
+    inputs: dict = field(default_factory=dict)
+
+    def points(self, fn, grid, label: str) -> list:
+        return self.map_points(fn, grid, self.jobs, label, self.progress)
+
+
+class StudyKind:
+    """Defaults of a kind; a subclass sets ``name`` (the ``Study.kind`` it serves) and overrides what
+    differs. ``figure`` / ``caption`` name the report's drawer and caption writer (the report holds the
+    plotting code: studies import no matplotlib); ``caption`` None is the generic caption."""
+    name: str = ""
+    report_part: str = "further"
+    figure: str | None = None
+    caption: str | None = None
+
+    def part(self, study) -> str:
+        """The report part (``report.structure.PARTS`` id) the study belongs to."""
+        return self.report_part
+
+    def grid(self, study, quick: bool) -> list:
+        return list(study.quick_speeds_kmh if quick else study.speeds_kmh)
+
+    def files(self, study) -> list:
+        """Data files this kind reads beyond the tyre set, the catalogue and the vehicle models'
+        (``Study.parameter_files`` adds those)."""
+        return []
+
+    def depends_on(self, study) -> tuple:
+        return tuple(study.depends_on)
+
+    def run(self, study, params: TyreParams, ctx: RunContext) -> pd.DataFrame:
+        raise NotImplementedError(f"study kind {self.name!r} does not run")
+
+    def summary(self, study, df: pd.DataFrame, params: TyreParams) -> dict:
+        return {}
+
+
+def inertia_of(tyre: TyreParams, which: str) -> float:
+    return tyre.Iw_axle_height_kgm2 if which == "axle_height" else tyre.Iw_nonuniformity_kgm2
+
+
+def first_harmonic_runout(law) -> float:
+    for h in law.nonuniformity.runout.series():
+        if h.order == 1:
+            return h.amplitude_m
+    return 0.0
