@@ -39,36 +39,42 @@ def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | No
     is not stored, so the next run retries them.
     """
     params = load_tyre(tyre or study.tyre)
+    df, wall, cached, key = _table(study, quick, jobs, tyre, cache, refresh, progress, inputs)
+    summary = study_summary(study, df, params)
+    summary.update({"study": study.name, "figure": study.figure, "title": study.title, "kind": study.kind,
+                    "quick": quick, "tyre": params.name, "tyre_file": params.source_file,
+                    "tyre_description": params.description, "wall_s": wall, "cached": cached,
+                    "cache_key": key})
+    return StudyRun(study, df, summary, cached, key)
+
+
+def _table(study, quick, jobs, tyre, cache, refresh, progress, inputs):
+    """(table, wall seconds, from the cache?, key): the cached table, else simulated and stored."""
     key, parts = cache_key(study, quick, tyre)
     hit = None if cache is None or refresh else cache.get(key)
     if hit is not None:
         df, meta = hit
-        wall = meta.get("wall_s", 0.0)
-    else:
-        t0 = time.time()
-        df = run_study(study, quick=quick, jobs=jobs, tyre=tyre,
-                       progress=progress.points(study.name) if progress else None,
-                       inputs=dependency_tables(study, quick, jobs, tyre, cache, refresh, progress, inputs),
-                       map_points=map_points)
-        wall = round(time.time() - t0, 2)
-        if cache is not None and (df["status"] == "ok").all():
-            cache.put(key, df, {"study": study.name, "quick": quick, "wall_s": wall, "parts": parts})
-    summary = study_summary(study, df, params)
-    summary.update({"study": study.name, "figure": study.figure, "title": study.title, "kind": study.kind,
-                    "quick": quick, "tyre": params.name, "tyre_file": params.source_file,
-                    "tyre_description": params.description, "wall_s": wall, "cached": hit is not None,
-                    "cache_key": key})
-    return StudyRun(study, df, summary, hit is not None, key)
+        return df, meta.get("wall_s", 0.0), True, key
+    t0 = time.time()
+    df = run_study(study, quick=quick, jobs=jobs, tyre=tyre,
+                   progress=progress.points(study.name) if progress else None,
+                   inputs=dependency_tables(study, quick, jobs, tyre, cache, refresh, progress, inputs),
+                   map_points=map_points)
+    wall = round(time.time() - t0, 2)
+    if cache is not None and (df["status"] == "ok").all():
+        cache.put(key, df, {"study": study.name, "quick": quick, "wall_s": wall, "parts": parts})
+    return df, wall, False, key
 
 
 def dependency_tables(study, quick, jobs=None, tyre=None, cache=None, refresh=False, progress=None,
                       inputs=None) -> dict:
-    """The tables of the studies ``study`` depends on: from ``inputs`` (finished in this run), else
-    through :func:`run_cached` with the same cache and refresh (``--cache-dir``, ``--no-cache``)."""
+    """The tables of the studies ``study`` depends on: from ``inputs`` (finished in this run), else from
+    ``cache`` or simulated now with the same refresh (``--cache-dir``, ``--no-cache``). The pipeline
+    hands them over: a study never looks them up itself."""
     tables = dict(inputs or {})
     for name in kind_of(study).depends_on(study):
         if name not in tables:
-            tables[name] = run_cached(get_study(name), quick, jobs, tyre, cache, refresh, progress, tables).df
+            tables[name] = _table(get_study(name), quick, jobs, tyre, cache, refresh, progress, tables)[0]
     return tables
 
 
