@@ -67,6 +67,20 @@ class StudyKind:
         return {}
 
 
+class FromTables(StudyKind):
+    """A kind without operating points: its table is computed from the tables of the studies it depends
+    on (``compute(tables)``, study name -> table); its grid, and so its cache key, names them."""
+
+    def grid(self, study, quick):
+        return list(study.models or study.depends_on)
+
+    def run(self, study, params, ctx):
+        return self.compute({n: ctx.inputs[n] for n in self.depends_on(study)})
+
+    def compute(self, tables: dict) -> pd.DataFrame:
+        raise NotImplementedError
+
+
 def inertia_of(tyre: TyreParams, which: str) -> float:
     return tyre.Iw_axle_height_kgm2 if which == "axle_height" else tyre.Iw_nonuniformity_kgm2
 

@@ -2,19 +2,16 @@
 its own; thesis Figs. 5.5, 5.7, 5.10, 5.13, 5.15)."""
 from ..accelerations import accelerations, accelerations_summary
 from ..resonances import summary_of
-from .base import StudyKind
+from .base import FromTables
 
 
-class Ch5Accelerations(StudyKind):
+class Ch5Accelerations(FromTables):
     name = "ch5_accelerations"
     report_part = "chapter-5"
     figure = "ch5_accelerations"
 
-    def grid(self, study, quick):
-        return list(study.models or study.depends_on)
-
-    def run(self, study, params, ctx):
-        return accelerations({n: ctx.inputs[n] for n in self.depends_on(study)})
+    def compute(self, tables):
+        return accelerations(tables)
 
     def summary(self, study, df, params):
         from ...rigs.full_vehicle import full_vehicle_resonances
