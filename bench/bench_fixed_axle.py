@@ -17,7 +17,7 @@ from nu_exudyn.models.contact import ContactLaw
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.rigs import fixed_axle as fa
 from nu_exudyn.studies.definitions import get_study
-from nu_exudyn.studies.executor import map_points
+from nu_exudyn.pipeline.executor import map_points
 
 KMH = 1 / 3.6
 

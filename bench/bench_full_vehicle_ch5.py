@@ -13,8 +13,8 @@ import time
 
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.studies.definitions import STUDIES
-from nu_exudyn.studies.executor import map_points
-from nu_exudyn.studies.run import _chapter5_point
+from nu_exudyn.pipeline.executor import map_points
+from nu_exudyn.studies.kinds.chapter5 import chapter5_point as _chapter5_point
 
 CH5 = ("ch5-runout", "ch5-stiffness", "ch5-peak", "ch5-harmonic", "ch5-phase")
 

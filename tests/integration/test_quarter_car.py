@@ -8,8 +8,9 @@ from nu_exudyn import ContactLaw, Nonuniformity, load_tyre, steady_rolling
 from nu_exudyn.params.quarter_car import load_quarter_car
 from nu_exudyn.rigs.fixed_axle import steady_state
 from nu_exudyn.rigs.quarter_car import QuarterCarRig
-from nu_exudyn.studies import Study, run_study
-from nu_exudyn.studies import run as study_run
+from nu_exudyn import run_study          # the front door: the executor records a failed point as a row
+from nu_exudyn.studies import Study
+from nu_exudyn.studies.kinds import chapter5 as study_run
 
 KMH = 1 / 3.6
 
@@ -93,13 +94,13 @@ def test_skipped_and_failed_points_are_recorded(tyre, monkeypatch):
     study = Study(name="t", figure="-", title="-", kind="chapter5", tyre="radial_vehicle",
                   models=("fixed_axle",), tyre_models=("single_point",), nonuniformity_names=("runout",),
                   speeds_kmh=(30.0, 60.0, 90.0))
-    real = study_run._chapter5_point
+    real = study_run.chapter5_point
 
     def point(tyre_, p):
         if p[-1] == 60.0:
             raise RuntimeError("solver diverged")
         return real(tyre_, p)
-    monkeypatch.setattr(study_run, "_chapter5_point", point)
+    monkeypatch.setattr(study_run, "chapter5_point", point)
     big = Nonuniformity.first_harmonic_runout(30e-3)       # more runout than the static deflection
     monkeypatch.setattr("nu_exudyn.params.nonuniformity_data.named_nonuniformity",
                         lambda name, t, theta=None: big)
