@@ -15,10 +15,11 @@ import exudyn as exu
 from exudyn.itemInterface import NodeGenericODE1, ObjectGenericODE1, SensorNode
 import numpy as np
 
-from ..analysis.periodic import revolutions, peak_to_peak, harmonics, periodicity_error, sine_fit
+from ..analysis.periodic import sine_fit
 from ..models.contact import ContactLaw
 from ..results import Result
 from ._solve import solve_dopri5
+from .steady import DEFAULT as STEADY_RULE, ORDERS as STEADY_ORDERS, steady_point, with_rule
 
 
 @dataclass(frozen=True)
@@ -119,11 +120,12 @@ class FixedAxleRig:
 
 # ---- operating points ----------------------------------------------------------------------------
 
-PERIODIC_TOL = 1e-3       # max change between the last two revolutions, relative to peak-to-peak
-FORCE_FLOOR_N = 1.0       # below this peak-to-peak a signal counts as flat for the periodicity test
+# the one periodicity rule lives in .steady; these names stay for the scripts and benches that read them
+PERIODIC_TOL = STEADY_RULE.tolerance       # max change between the last two revolutions, relative to peak-to-peak
+FORCE_FLOOR_N = STEADY_RULE.force_floor_N  # below this peak-to-peak a signal counts as flat for the periodicity test
 SETTLE_FACTOR = math.log(100.0)   # starting from the linear periodic state, wait until 1 % is left
-MAX_EXTENSIONS = 4
-ORDERS = (1, 2, 3, 4)
+MAX_EXTENSIONS = STEADY_RULE.max_extensions
+ORDERS = STEADY_ORDERS
 
 
 def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
@@ -140,15 +142,6 @@ def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
     if axle.z0_m:
         x += lin.state(2 * math.pi * axle.freq_hz, AXLE_INPUT * axle.z0_m)
     return lin, [0.0, lin.Omega0 + x[0].imag, x[1].imag]
-
-
-def significant_order(nonuniformity, rel: float = 0.01) -> int:
-    """Highest runout order with at least ``rel`` of the largest harmonic's amplitude (1 if none)."""
-    series = nonuniformity.runout.series()
-    if not series:
-        return 1
-    top = max(h.amplitude_m for h in series)
-    return max(h.order for h in series if h.amplitude_m >= rel * top)
 
 
 def make_rig(law: ContactLaw, Iw_kgm2: float, speed_mps: float, tyre_model: str = "single_point",
@@ -176,42 +169,12 @@ def steady_rolling(law: ContactLaw, Iw_kgm2: float, speed_mps: float,
 
 
 def steady_state(rig, n_rev: int = 2) -> dict:
-    """Run any rig (start / run / state_channels / rim_forces) until two revolutions repeat.
+    """Run any rig (the protocol of :mod:`.steady`) until two revolutions repeat.
 
-    Returns the peak-to-peak, mean and harmonics of every force channel ``rig.rim_forces`` gives over
-    the last revolution, the periodicity error, simulated time and steps.
+    Returns the peak-to-peak, mean and harmonics of every output ``rig.output_channels`` gives over
+    the last revolution, the periodicity error reached, ``converged``, simulated time and steps.
     """
-    x0, settle, Omega0 = rig.start()
-    T = 2 * math.pi / Omega0
-    # the step must resolve the highest order the non-uniformity really has (a narrow 'peak' profile has
-    # ~20), not only the revolution: cap it by the period of that order
-    T_step = T / significant_order(rig.law.nonuniformity)
-    t_run = settle + (n_rev + 0.05) * T
-    sim_time, steps = 0.0, 0
-    for _ in range(MAX_EXTENSIONS + 1):
-        res = rig.run(t_run, x0, T_step)
-        sim_time += t_run
-        steps += res.meta["steps"]
-        # resample the smooth states by angle and evaluate forces there: a narrow profile peak is then
-        # exact at every grid angle instead of being cut by interpolating forces between solver steps
-        states = {k: revolutions(res["phi"], res[k], n_rev) for k in rig.state_channels}
-        revs = rig.output_channels(states)
-        err = max(periodicity_error(revs[k], FORCE_FLOOR_N) for k in ("Fx", "Fz"))
-        if err <= PERIODIC_TOL:
-            break
-        x0 = res.meta["final_state"]
-        t_run *= 2
-    out = {}
-    for k, unit in rig.output_units.items():
-        out[f"{k}_pp_{unit}"] = peak_to_peak(revs[k])
-        out[f"{k}_mean_{unit}"] = float(revs[k][-1].mean())
-        for n, (amp, ph) in harmonics(revs[k], ORDERS).items():
-            out[f"{k}_h{n}_{unit}"] = amp
-            out[f"{k}_h{n}_phase_rad"] = ph
-    fz_min = float(np.min(rig.contact_fz(states)[-1]))
-    out.update({"periodicity_error": err, "periodic": err <= PERIODIC_TOL, "contact_Fz_min_N": fz_min,
-                "lift_off": fz_min <= 0.0, "simulated_s": sim_time, "steps": steps})
-    return out
+    return steady_point(rig, with_rule(rig, n_rev=n_rev)).scalars(ORDERS)
 
 
 def axle_excitation(law: ContactLaw, Iw_kgm2: float, speed_mps: float, z0_m: float, freq_hz: float,
