@@ -6,18 +6,31 @@ import numpy as np
 SAMPLES_PER_REV = 720
 
 
-def revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int = 2, n_per_rev: int = SAMPLES_PER_REV) -> np.ndarray:
+def revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int = 2, n_per_rev: int = SAMPLES_PER_REV,
+                end: float = None) -> np.ndarray:
     """The last ``n_rev`` whole revolutions of x, resampled on a uniform angle grid: shape (n_rev, n_per_rev).
 
-    Revolutions are counted back from the last recorded angle, so every row covers exactly 2 pi of phi.
+    Revolutions are counted back from ``end`` (default: the last recorded angle), so every row covers
+    exactly 2 pi of phi.
     """
     phi = np.asarray(phi, float)
-    end = phi[-1]
+    end = phi[-1] if end is None else float(end)
     start = end - 2 * math.pi * n_rev
-    if phi[0] > start + 1e-12:
-        raise ValueError(f"record covers {(end - phi[0]) / (2 * math.pi):.2f} revolutions, need {n_rev}")
+    if phi[0] > start + 1e-12 or end > phi[-1] + 1e-12:
+        raise ValueError(f"record covers {(phi[-1] - phi[0]) / (2 * math.pi):.2f} revolutions, "
+                         f"need {n_rev} ending at {end:.3f} rad")
     grid = start + np.arange(n_rev * n_per_rev) * (2 * math.pi / n_per_rev)
     return np.interp(grid, phi, np.asarray(x, float)).reshape(n_rev, n_per_rev)
+
+
+def last_whole_turn(phi: np.ndarray) -> float:
+    """The last multiple of 2 pi the angle record reached: rows ending there start at phi = 0 (mod 2 pi)."""
+    return 2 * math.pi * math.floor(np.asarray(phi, float)[-1] / (2 * math.pi))
+
+
+def absolute_revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int) -> np.ndarray:
+    """The last n_rev revolutions that start at a multiple of 2 pi (rows on the absolute angle)."""
+    return revolutions(phi, x, n_rev, end=last_whole_turn(phi))
 
 
 def peak_to_peak(rev: np.ndarray) -> float:

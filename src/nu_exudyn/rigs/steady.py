@@ -36,7 +36,7 @@ import math
 
 import numpy as np
 
-from ..analysis.periodic import harmonics, peak_to_peak, periodicity_error, revolutions
+from ..analysis.periodic import harmonics, last_whole_turn, peak_to_peak, periodicity_error, revolutions
 from ..errors import InputError
 
 ORDERS = (1, 2, 3, 4)
@@ -144,29 +144,23 @@ def analyse(rig, res, rule: Periodicity, n: int, T: float):
     """Blocks, means, contact minimum and periodicity error of one run (see the module docstring)."""
     t = np.asarray(res["time"], float)
     angle = 2 * math.pi * t / T if rule.excitation_period_s else np.asarray(res["phi"], float)
-    if rule.aligned:
-        # cut the record at the last multiple of 2 pi so that rows start at phi = 0 (mod 2 pi)
-        end = 2 * math.pi * math.floor(angle[-1] / (2 * math.pi))
-        keep = angle < end
-        t_cut = np.interp(end, angle, t)
-        t, angle_c = np.append(t[keep], t_cut), np.append(angle[keep], end)
-        chans = {k: np.append(np.asarray(res[k], float)[keep], np.interp(end, angle, res[k]))
-                 for k in rig.state_channels}
-        angle = angle_c
-    else:
-        chans = {k: np.asarray(res[k], float) for k in rig.state_channels}
-    raw = {k: revolutions(angle, x, n) for k, x in chans.items()}
+    end = last_whole_turn(angle) if rule.aligned else angle[-1]
+    chans = {k: np.asarray(res[k], float) for k in rig.state_channels}
+    raw = {k: revolutions(angle, x, n, end=end) for k, x in chans.items()}
+    raw_out = rig.output_channels(raw)
     if rule.detrend:
-        window = angle >= angle[-1] - n * 2 * math.pi
+        # the trend is fitted to the outputs in time over the window and continued outside it (the grid
+        # interpolates across the window's edges); the outputs are taken at the recorded samples here,
+        # so this suits rigs whose outputs are recorded channels (the full car)
+        window = (angle >= end - n * 2 * math.pi) & (angle <= end)
         t0 = t[window][0]
-        fitted = {}
-        for k, x in chans.items():
+        outputs = {}
+        for k, x in rig.output_channels(chans).items():
+            x = np.asarray(x, float)
             coef = np.polyfit(t[window] - t0, x[window], 2)
-            fitted[k] = revolutions(angle, x - np.polyval(coef, t - t0), n)   # trend continued outside
-        outputs = rig.output_channels(fitted)
-        raw_out = rig.output_channels(raw)
+            outputs[k] = revolutions(angle, x - np.polyval(coef, t - t0), n, end=end)
     else:
-        outputs = raw_out = rig.output_channels(raw)
+        outputs = raw_out
     blocks = {k: blocks_of(np.asarray(outputs[k])) for k in rig.output_units}
     means = {k: float(blocks_of(np.asarray(raw_out[k]))[-1].mean()) for k in rig.output_units}
     err = max(periodicity_error(blocks[k], rule.force_floor_N) for k in rule.checked)
