@@ -15,7 +15,6 @@ import exudyn as exu
 from exudyn.itemInterface import NodeGenericODE1, ObjectGenericODE1, SensorNode
 import numpy as np
 
-from ..analysis.periodic import sine_fit
 from ..models.contact import ContactLaw
 from ..results import Result
 from ._solve import solve_dopri5
@@ -181,27 +180,18 @@ def axle_excitation(law: ContactLaw, Iw_kgm2: float, speed_mps: float, z0_m: flo
                     solver: SolverSettings = SolverSettings()) -> dict:
     """Sinusoidal axle-height motion z0 sin(2 pi f t) at constant speed; Fx at the excitation frequency.
 
-    Returns gain_N_per_m = |Fx~|/z0, its phase, and the periodicity check between successive periods.
+    The one steady state of :mod:`.steady`, periodic in time with the excitation period: two blocks of
+    n_fit whole periods (at least 4 and 0.1 s) compared by the rule. Returns gain_N_per_m = |Fx~|/z0
+    (order 1 of the last block), its phase against sin(2 pi f t), the periodicity error reached and
+    ``converged``.
     """
     if not speed_mps > 0 or not freq_hz > 0 or not z0_m > 0:
         raise ValueError("speed, frequency and amplitude must be > 0")
-    axle = AxleMotion(z0_m=z0_m, freq_hz=freq_hz)
-    rig = FixedAxleRig(law, Iw_kgm2, speed_mps, axle=axle, solver=solver)
-    lin, x0 = _linear_start(law, Iw_kgm2, speed_mps, axle)
-    omega = 2 * math.pi * freq_hz
+    rig = FixedAxleRig(law, Iw_kgm2, speed_mps, axle=AxleMotion(z0_m=z0_m, freq_hz=freq_hz), solver=solver)
     T = 1.0 / freq_hz
     n_fit = max(4, int(math.ceil(0.1 / T)))
-    settle = SETTLE_FACTOR / lin.slowest_decay_rate
-    # whole periods only: the axle input restarts at t = 0 of the run, so the run length is a multiple of T
-    t_run = math.ceil((settle + 2 * n_fit * T) / T) * T
-    for _ in range(MAX_EXTENSIONS + 1):
-        res = rig.run(t_run, x0, T)
-        t, fx = res["time"], res["Fx"]
-        X = sine_fit(t, fx, omega, n_fit)
-        X_prev = sine_fit(t[t <= t[-1] - n_fit * T + 1e-12], fx[t <= t[-1] - n_fit * T + 1e-12], omega, n_fit)
-        err = abs(X - X_prev) / max(abs(X), 1e-9)
-        if err <= PERIODIC_TOL:
-            break
-        t_run *= 2
-    return {"gain_N_per_m": abs(X) / z0_m, "phase_rad": float(np.angle(X)),
-            "periodicity_error": float(err), "periodic": err <= PERIODIC_TOL, "steps": res.meta["steps"]}
+    st = steady_point(rig, with_rule(rig, excitation_period_s=T, n_rev=2 * n_fit, checked=("Fx",)))
+    X = st.phasors("Fx", (1,))[0]
+    ok = bool(st.converged)
+    return {"gain_N_per_m": float(abs(X)) / z0_m, "phase_rad": float(np.angle(X)),
+            "periodicity_error": st.periodicity_error, "converged": ok, "periodic": ok, "steps": st.steps}

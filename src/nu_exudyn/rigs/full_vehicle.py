@@ -2,29 +2,34 @@
 
 :func:`straight_run` runs :class:`~nu_exudyn.vehicle.rolling_car.RollingCar` with the non-uniform tyre
 on the front-left wheel (uniform tyres elsewhere, cruise control holding the speed, steering wheel held)
-for a settling time, then measures the last whole revolutions of the front-left wheel: the force the
-wheel puts on its hub (x forward, z up, world axes; the thesis's "force at the wheel-hub revolute
-joint"), the chassis CoG accelerations and the steering rack's lateral acceleration relative to the
-chassis. Amplitudes are half the peak-to-peak over the last revolution (as the chapter-5 rows of the
-other models), with harmonics 1-4 of wheel rotation beside them.
+through the one periodic steady state of every rig (:mod:`.steady`, via :class:`StraightRunRig`), then
+reports the last whole revolutions of the front-left wheel: the force the wheel puts on its hub (x
+forward, z up, world axes; the thesis's "force at the wheel-hub revolute joint"), the chassis CoG
+accelerations and the steering rack's lateral acceleration relative to the chassis. Amplitudes are half
+the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other models), with harmonics
+1-4 of wheel rotation beside them.
 
-There is no continuation of a run: the settling time is fixed (3 s: the body bounce, damping ratio
-~0.2 at 1.2 Hz, decays to ~1 %), and the change between the last two revolutions is reported
-(``periodicity_error``) instead of extending the run until it is small.
+The car's rule (its declared :class:`~.steady.Periodicity`): a window of at least 2 s of whole
+revolutions after 4 s of settling (the body bounce, damping ratio ~0.2 at 1.2 Hz, decays to ~1 %),
+split into two halves that are synchronously averaged after a quadratic trend in time is removed (the
+car's slow speed and attitude drift); tolerance 3 % between the halves. A run that misses it is rerun
+longer (the car cannot continue a run) and, if still aperiodic, reported with ``converged = False``.
 """
 from functools import lru_cache
 import math
 
 import numpy as np
 
-from ..analysis.periodic import revolutions, peak_to_peak, harmonics, periodicity_error
+from ..analysis.periodic import periodicity_error
+from ..results import Result
+from .steady import ORDERS, Periodicity, steady_point
 
 SETTLE_S = 4.0
 MIN_WINDOW_S = 2.0
 N_REV = 2
 PERIODIC_TOL = 0.03         # the car pulls and yaws slowly (lateral CoG offset): 3 % between half-windows
 FORCE_FLOOR_N = 1.0
-ORDERS = (1, 2, 3, 4)
+MAX_EXTENSIONS = 1          # a rerun costs the whole run again (twice as long)
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),
             "ax_mps2": ("ax", "mps2"), "ay_mps2": ("ay", "mps2"), "az_mps2": ("az", "mps2"),
@@ -62,53 +67,67 @@ def _preload(case):
     return FullVehicle(case=case).preload_N
 
 
-def synchronous_average(t, phi, x, window, n_rev):
-    """The wheel-periodic part of x over the last ``n_rev`` revolutions (``window``): a quadratic trend in
-    time removed, then the revolutions resampled by angle; returns rows (first half mean, second half
-    mean) so that the last row is the average of the last half and the change between rows is the
-    periodicity error."""
-    t0 = t[window][0]
-    coef = np.polyfit(t[window] - t0, x[window], 2)
-    rev = revolutions(phi, x - np.polyval(coef, t - t0), n_rev)     # the trend continued outside
-    half = n_rev // 2
-    return np.vstack([rev[:half].mean(axis=0), rev[half:].mean(axis=0)])
+class StraightRunRig:
+    """The full car's constant-speed operating point in the rig protocol of :mod:`.steady`.
+
+    The states are the recorded channels themselves (the car's outputs are not recomputed from a
+    state); a run cannot be continued, so an extension reruns the car longer from its settled start.
+    """
+
+    output_units = {stem: unit for stem, unit in CHANNELS.values()}
+    state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
+
+    def __init__(self, tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded",
+                 step_s: float = 1e-3, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False):
+        if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
+            raise ValueError(f"speed_kmh must be > 0 for straight running, got {speed_kmh!r}")
+        from ..vehicle.rolling_car import RollingCar
+        self.build = lambda: RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case))
+        self.car, self._fresh = self.build(), True
+        self.law = self.car.tyres[self.car.nonuniform_corner].law
+        self.speed_kmh, self.step_s, self.settle_s, self.keep_lane = float(speed_kmh), step_s, settle_s, keep_lane
+        self.V = self.speed_kmh / 3.6
+        self.periodicity = Periodicity(tolerance=PERIODIC_TOL, force_floor_N=FORCE_FLOOR_N, n_rev=n_rev,
+                                       min_window_s=MIN_WINDOW_S, detrend=True, max_extensions=MAX_EXTENSIONS)
+
+    def start(self):
+        """No state to start from (the car settles itself); the settling time; the wheel's spin rate."""
+        return None, self.settle_s, self.V / self.law.re0_m
+
+    def run(self, t_end: float, x0, period_s: float) -> Result:
+        """The car from its settled start over [0, t_end] at the fixed step (``period_s`` is not used:
+        the generalized-alpha step is the car's own setting)."""
+        if not self._fresh:          # a RollingCar is driven once
+            self.car = self.build()
+        self._fresh = False
+        steer = lane_keeper(self.car, self.V, t_end) if self.keep_lane else None
+        res = self.car.run(self.speed_kmh, t_end, step_s=self.step_s, steer=steer)
+        phi = res[f"{self.car.nonuniform_corner}_phi_rad"]
+        return Result(channels={**res.channels, "phi": phi}, units={**res.units, "phi": "rad"},
+                      meta={**res.meta, "steps": int(len(res["time"])), "final_state": None})
+
+    def output_channels(self, states: dict) -> dict:
+        return {stem: states[ch] for ch, (stem, _) in CHANNELS.items()}
+
+    def contact_fz(self, states: dict):
+        return states["fl_Fz_N"]
 
 
 def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = 1e-3,
                  settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False) -> dict:
     """One operating point: scalars with units in their names (see the module docstring)."""
-    from ..vehicle.rolling_car import RollingCar
-    if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
-        raise ValueError(f"speed_kmh must be > 0 for straight running, got {speed_kmh!r}")
-    car = RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case))
-    V = speed_kmh / 3.6
-    T = 2 * math.pi * car.tyres["fl"].law.re0_m / V
-    n = max(n_rev, int(math.ceil(MIN_WINDOW_S / T)))
-    t_end = settle_s + (n + 0.05) * T
-    steer = lane_keeper(car, V, t_end) if keep_lane else None
-    res = car.run(speed_kmh, t_end, step_s=step_s, steer=steer)
-    phi = res["fl_phi_rad"]
-    window = phi >= phi[-1] - n * 2 * math.pi
-    out = {}
-    for ch, (stem, unit) in CHANNELS.items():
-        rev = synchronous_average(res["time"], phi, res[ch], window, n)
-        out[f"{stem}_pp_{unit}"] = peak_to_peak(rev)
+    rig = StraightRunRig(tyre, nonuniformity, speed_kmh, case, step_s, settle_s, n_rev, keep_lane)
+    st = steady_point(rig)
+    out = st.scalars(ORDERS)
+    for stem, unit in CHANNELS.values():
         out[f"{stem}_amp_{unit}"] = out[f"{stem}_pp_{unit}"] / 2
-        out[f"{stem}_mean_{unit}"] = float(np.mean(res[ch][window]))
-        for k, (amp, ph) in harmonics(rev, ORDERS).items():
-            out[f"{stem}_h{k}_{unit}"] = amp
-            out[f"{stem}_h{k}_phase_rad"] = ph
-        if stem in ("Fx", "Fz"):
-            out[f"{stem}_periodicity_error"] = periodicity_error(rev, FORCE_FLOOR_N)
-    fz = res["fl_Fz_N"][window]
-    err = max(out["Fx_periodicity_error"], out["Fz_periodicity_error"])
-    out.update({"az_body_amp_mps2": out["az_amp_mps2"], "wheel_frequency_Hz": 1.0 / T,
-                "periodicity_error": err, "periodic": err <= PERIODIC_TOL,
-                "contact_Fz_min_N": float(fz.min()), "lift_off": bool(fz.min() <= 0.0),
+    res = st.result
+    for stem in ("Fx", "Fz"):
+        out[f"{stem}_periodicity_error"] = periodicity_error(st.blocks[stem], FORCE_FLOOR_N)
+    out.update({"az_body_amp_mps2": out["az_amp_mps2"], "wheel_frequency_Hz": rig.V / rig.law.re0_m / (2 * math.pi),
                 "speed_mean_kmh": float(np.mean(res["vx_mps"][res["time"] > settle_s]) * 3.6),
                 "lateral_drift_m": float(res["y_m"][-1] - res["y_m"][0]),
-                "simulated_s": float(res["time"][-1]), "steps": int(len(res["time"])),
-                "sim_per_wall": res.meta["sim_per_wall"]})
+                "simulated_s": st.simulated_s, "steps": st.steps, "sim_per_wall": res.meta["sim_per_wall"]})
     return out
 
 

@@ -180,7 +180,7 @@ def steady_point(rig, rule: Periodicity = None) -> SteadyState:
     T_step = T / significant_order(rig.law.nonuniformity)
     if rule.excitation_period_s:
         # whole periods: the input restarts at t = 0 of each run, so its phase carries over
-        t_run = math.ceil((settle + n * T) / T - 1e-9) * T
+        t_run = math.ceil((settle + n * T) / T) * T
     else:
         # aligned blocks lose up to one revolution at the cut
         t_run = settle + (n + (1 if rule.aligned else 0) + 0.05) * T
