@@ -86,7 +86,7 @@ def test_exudyn_confirmation_is_on_the_absolute_angle(bias_ply):
     rc, psi, v = 0.5e-3, 0.7, 60.0
     law = ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(rc, psi))
     out = rig_phasors(law, bias_ply.Iw_nonuniformity_kgm2, v, (1, 2))
-    assert out["periodicity_error"] < 1e-3
+    assert out["converged"] and out["periodicity_error"] < 1e-3
     assert out["Fz"][0] == pytest.approx(bias_ply.CFz_N_per_m * rc * cmath.exp(1j * psi), rel=1e-3)
     fx = eq427_inline(bias_ply, v / 3.6, bias_ply.Iw_nonuniformity_kgm2) * rc * cmath.exp(1j * psi)
     assert out["Fx"][0] == pytest.approx(fx, rel=0.03)

@@ -29,7 +29,7 @@ def test_exudyn_integration_matches_scipy_radau(bias_ply):
 def test_steady_rolling_is_periodic_and_carries_fz0(bias_ply):
     law = ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(2.5e-3))
     out = steady_rolling(law, bias_ply.Iw_nonuniformity_kgm2, 30 / 3.6)
-    assert out["periodic"] and out["periodicity_error"] < 1e-3
+    assert out["converged"] and out["periodic"] and out["periodicity_error"] < 1e-3
     assert out["Fz_mean_N"] == pytest.approx(bias_ply.Fz0_N, rel=1e-3)
     assert abs(out["Fx_mean_N"]) < 0.02 * out["Fx_pp_N"]
 
@@ -42,3 +42,18 @@ def test_uniform_tyre_gives_no_variation(bias_ply):
 def test_zero_speed_is_rejected(bias_ply):
     with pytest.raises(ValueError):
         steady_rolling(ContactLaw(bias_ply), 1.1, 0.0)
+
+
+def test_a_point_short_of_its_tolerance_is_reported_not_converged(bias_ply):
+    """The one steady state on the Exudyn rig: a tolerance it cannot reach without extensions leaves the
+    point ``converged = False`` with the error it reached, which a recomputation from the record gives."""
+    from nu_exudyn.analysis.periodic import periodicity_error, revolutions
+    from nu_exudyn.rigs.steady import steady_point, with_rule
+    rig = FixedAxleRig(ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(2.5e-3)),
+                       bias_ply.Iw_nonuniformity_kgm2, 30 / 3.6)
+    st = steady_point(rig, with_rule(rig, tolerance=1e-9, max_extensions=0))
+    assert not st.converged and not st.scalars()["converged"]
+    res = st.result
+    own = max(periodicity_error(revolutions(res["phi"], res[k], 2), 1.0) for k in ("Fx", "Fz"))
+    assert st.periodicity_error == pytest.approx(own, rel=0.05)
+    assert st.periodicity_error > 1e-9 and st.extensions == 0

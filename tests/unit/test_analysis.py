@@ -36,3 +36,22 @@ def test_sine_fit():
     X = sine_fit(t, 2 + 4 * np.sin(w * t + 0.7), w, 5)
     assert abs(X) == pytest.approx(4, rel=1e-4)
     assert np.angle(X) == pytest.approx(0.7, abs=1e-3)
+
+
+def test_absolute_revolutions_start_at_whole_turns():
+    from nu_exudyn.analysis.periodic import absolute_revolutions
+    phi = np.linspace(0.4, 0.4 + 7.3 * math.pi, 8001)
+    x = 2 * np.sin(phi + 0.5)
+    rev = absolute_revolutions(phi, x, 2)
+    assert rev.shape == (2, 720)
+    # rows start at a multiple of 2 pi: the phase against the absolute angle comes out
+    amp, ph = harmonics(rev, (1,))[1]
+    assert amp == pytest.approx(2, rel=1e-4) and ph == pytest.approx(0.5, abs=1e-4)
+    # the default counts back from the last sample instead (another phase here)
+    assert abs(harmonics(revolutions(phi, x, 2), (1,))[1][1] - 0.5) > 0.1
+
+
+def test_revolutions_refuse_an_end_beyond_the_record():
+    phi = np.linspace(0, 6 * math.pi, 1000)
+    with pytest.raises(ValueError):
+        revolutions(phi, np.zeros(1000), 2, end=7 * math.pi)

@@ -122,6 +122,12 @@ def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unload
     for stem, unit in CHANNELS.values():
         out[f"{stem}_amp_{unit}"] = out[f"{stem}_pp_{unit}"] / 2
     res = st.result
+    # the car's means are time means of the whole window (a better level estimate than the last half
+    # for a slowly drifting car), as the settle-and-window run reported them
+    start, end = st.window_rad
+    window = (res["phi"] >= start) & (res["phi"] <= end)
+    for ch, (stem, unit) in CHANNELS.items():
+        out[f"{stem}_mean_{unit}"] = float(np.mean(res[ch][window]))
     for stem in ("Fx", "Fz"):
         out[f"{stem}_periodicity_error"] = periodicity_error(st.blocks[stem], FORCE_FLOOR_N)
     out.update({"az_body_amp_mps2": out["az_amp_mps2"], "wheel_frequency_Hz": rig.V / rig.law.re0_m / (2 * math.pi),

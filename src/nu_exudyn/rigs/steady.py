@@ -91,6 +91,7 @@ class SteadyState:
     simulated_s: float
     steps: int
     extensions: int
+    window_rad: tuple              # (start, end) of the analysed whole revolutions in the angle of ``result``
     result: object                 # the last run's Result (rigs add their own scalars from it)
 
     @property
@@ -141,7 +142,8 @@ def blocks_of(rows: np.ndarray) -> np.ndarray:
 
 
 def analyse(rig, res, rule: Periodicity, n: int, T: float):
-    """Blocks, means, contact minimum and periodicity error of one run (see the module docstring)."""
+    """Blocks, means, contact minimum, periodicity error and the analysed angle window of one run (see
+    the module docstring)."""
     t = np.asarray(res["time"], float)
     angle = 2 * math.pi * t / T if rule.excitation_period_s else np.asarray(res["phi"], float)
     end = last_whole_turn(angle) if rule.aligned else angle[-1]
@@ -165,7 +167,7 @@ def analyse(rig, res, rule: Periodicity, n: int, T: float):
     means = {k: float(blocks_of(np.asarray(raw_out[k]))[-1].mean()) for k in rig.output_units}
     err = max(periodicity_error(blocks[k], rule.force_floor_N) for k in rule.checked)
     fz = np.asarray(rig.contact_fz(raw))
-    return blocks, means, float(np.min(fz[fz.shape[0] - (n - n // 2):])), err
+    return blocks, means, float(np.min(fz[fz.shape[0] - (n - n // 2):])), err, (end - n * 2 * math.pi, end)
 
 
 def steady_point(rig, rule: Periodicity = None) -> SteadyState:
@@ -189,7 +191,7 @@ def steady_point(rig, rule: Periodicity = None) -> SteadyState:
         res = rig.run(t_run, x0, T_step)
         sim_time += t_run
         steps += int(res.meta["steps"])
-        blocks, means, fz_min, err = analyse(rig, res, rule, n, T)
+        blocks, means, fz_min, err, window = analyse(rig, res, rule, n, T)
         if err <= rule.tolerance:
             break
         final = res.meta.get("final_state")
@@ -198,7 +200,7 @@ def steady_point(rig, rule: Periodicity = None) -> SteadyState:
         t_run *= 2
     return SteadyState(blocks=blocks, means=means, units=dict(rig.output_units), periodicity_error=err,
                        tolerance=rule.tolerance, contact_Fz_min_N=fz_min, simulated_s=sim_time, steps=steps,
-                       extensions=extension, result=res)
+                       extensions=extension, window_rad=window, result=res)
 
 
 def with_rule(rig, **changes) -> Periodicity:
