@@ -15,10 +15,10 @@ import exudyn as exu
 from exudyn.itemInterface import NodeGenericODE1, ObjectGenericODE1, SensorNode
 import numpy as np
 
-from ..analysis.periodic import revolutions, peak_to_peak, harmonics, periodicity_error, sine_fit
 from ..models.contact import ContactLaw
 from ..results import Result
 from ._solve import solve_dopri5
+from .steady import DEFAULT as STEADY_RULE, ORDERS as STEADY_ORDERS, steady_point, with_rule
 
 
 @dataclass(frozen=True)
@@ -119,11 +119,12 @@ class FixedAxleRig:
 
 # ---- operating points ----------------------------------------------------------------------------
 
-PERIODIC_TOL = 1e-3       # max change between the last two revolutions, relative to peak-to-peak
-FORCE_FLOOR_N = 1.0       # below this peak-to-peak a signal counts as flat for the periodicity test
+# the one periodicity rule lives in .steady; these names stay for the scripts and benches that read them
+PERIODIC_TOL = STEADY_RULE.tolerance       # max change between the last two revolutions, relative to peak-to-peak
+FORCE_FLOOR_N = STEADY_RULE.force_floor_N  # below this peak-to-peak a signal counts as flat for the periodicity test
 SETTLE_FACTOR = math.log(100.0)   # starting from the linear periodic state, wait until 1 % is left
-MAX_EXTENSIONS = 4
-ORDERS = (1, 2, 3, 4)
+MAX_EXTENSIONS = STEADY_RULE.max_extensions
+ORDERS = STEADY_ORDERS
 
 
 def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
@@ -131,15 +132,6 @@ def _linear_start(law: ContactLaw, Iw: float, V: float, axle: AxleMotion):
     from ..models.linear import linearise_fixed_axle, linear_periodic_state
     lin = linearise_fixed_axle(law, V, Iw)
     return lin, linear_periodic_state(lin, law.nonuniformity, axle.z0_m, axle.freq_hz)
-
-
-def significant_order(nonuniformity, rel: float = 0.01) -> int:
-    """Highest runout order with at least ``rel`` of the largest harmonic's amplitude (1 if none)."""
-    series = nonuniformity.terms("rc")
-    if not series:
-        return 1
-    top = max(h.amplitude for h in series)
-    return max(h.order for h in series if h.amplitude >= rel * top)
 
 
 def make_rig(law: ContactLaw, Iw_kgm2: float, speed_mps: float, tyre_model: str = "single_point",
@@ -167,69 +159,30 @@ def steady_rolling(law: ContactLaw, Iw_kgm2: float, speed_mps: float,
 
 
 def steady_state(rig, n_rev: int = 2) -> dict:
-    """Run any rig (start / run / state_channels / rim_forces) until two revolutions repeat.
+    """Run any rig (the protocol of :mod:`.steady`) until two revolutions repeat.
 
-    Returns the peak-to-peak, mean and harmonics of every force channel ``rig.rim_forces`` gives over
-    the last revolution, the periodicity error, simulated time and steps.
+    Returns the peak-to-peak, mean and harmonics of every output ``rig.output_channels`` gives over
+    the last revolution, the periodicity error reached, ``converged``, simulated time and steps.
     """
-    x0, settle, Omega0 = rig.start()
-    T = 2 * math.pi / Omega0
-    # the step must resolve the highest order the non-uniformity really has (a narrow 'peak' profile has
-    # ~20), not only the revolution: cap it by the period of that order
-    T_step = T / significant_order(rig.law.nonuniformity)
-    t_run = settle + (n_rev + 0.05) * T
-    sim_time, steps = 0.0, 0
-    for _ in range(MAX_EXTENSIONS + 1):
-        res = rig.run(t_run, x0, T_step)
-        sim_time += t_run
-        steps += res.meta["steps"]
-        # resample the smooth states by angle and evaluate forces there: a narrow profile peak is then
-        # exact at every grid angle instead of being cut by interpolating forces between solver steps
-        states = {k: revolutions(res["phi"], res[k], n_rev) for k in rig.state_channels}
-        revs = rig.output_channels(states)
-        err = max(periodicity_error(revs[k], FORCE_FLOOR_N) for k in ("Fx", "Fz"))
-        if err <= PERIODIC_TOL:
-            break
-        x0 = res.meta["final_state"]
-        t_run *= 2
-    out = {}
-    for k, unit in rig.output_units.items():
-        out[f"{k}_pp_{unit}"] = peak_to_peak(revs[k])
-        out[f"{k}_mean_{unit}"] = float(revs[k][-1].mean())
-        for n, (amp, ph) in harmonics(revs[k], ORDERS).items():
-            out[f"{k}_h{n}_{unit}"] = amp
-            out[f"{k}_h{n}_phase_rad"] = ph
-    fz_min = float(np.min(rig.contact_fz(states)[-1]))
-    out.update({"periodicity_error": err, "periodic": err <= PERIODIC_TOL, "contact_Fz_min_N": fz_min,
-                "lift_off": fz_min <= 0.0, "simulated_s": sim_time, "steps": steps})
-    return out
+    return steady_point(rig, with_rule(rig, n_rev=n_rev)).scalars(ORDERS)
 
 
 def axle_excitation(law: ContactLaw, Iw_kgm2: float, speed_mps: float, z0_m: float, freq_hz: float,
                     solver: SolverSettings = SolverSettings()) -> dict:
     """Sinusoidal axle-height motion z0 sin(2 pi f t) at constant speed; Fx at the excitation frequency.
 
-    Returns gain_N_per_m = |Fx~|/z0, its phase, and the periodicity check between successive periods.
+    The one steady state of :mod:`.steady`, periodic in time with the excitation period: two blocks of
+    n_fit whole periods (at least 4 and 0.1 s) compared by the rule. Returns gain_N_per_m = |Fx~|/z0
+    (order 1 of the last block), its phase against sin(2 pi f t), the periodicity error reached and
+    ``converged``.
     """
     if not speed_mps > 0 or not freq_hz > 0 or not z0_m > 0:
         raise ValueError("speed, frequency and amplitude must be > 0")
-    axle = AxleMotion(z0_m=z0_m, freq_hz=freq_hz)
-    rig = FixedAxleRig(law, Iw_kgm2, speed_mps, axle=axle, solver=solver)
-    lin, x0 = _linear_start(law, Iw_kgm2, speed_mps, axle)
-    omega = 2 * math.pi * freq_hz
+    rig = FixedAxleRig(law, Iw_kgm2, speed_mps, axle=AxleMotion(z0_m=z0_m, freq_hz=freq_hz), solver=solver)
     T = 1.0 / freq_hz
     n_fit = max(4, int(math.ceil(0.1 / T)))
-    settle = SETTLE_FACTOR / lin.slowest_decay_rate
-    # whole periods only: the axle input restarts at t = 0 of the run, so the run length is a multiple of T
-    t_run = math.ceil((settle + 2 * n_fit * T) / T) * T
-    for _ in range(MAX_EXTENSIONS + 1):
-        res = rig.run(t_run, x0, T)
-        t, fx = res["time"], res["Fx"]
-        X = sine_fit(t, fx, omega, n_fit)
-        X_prev = sine_fit(t[t <= t[-1] - n_fit * T + 1e-12], fx[t <= t[-1] - n_fit * T + 1e-12], omega, n_fit)
-        err = abs(X - X_prev) / max(abs(X), 1e-9)
-        if err <= PERIODIC_TOL:
-            break
-        t_run *= 2
-    return {"gain_N_per_m": abs(X) / z0_m, "phase_rad": float(np.angle(X)),
-            "periodicity_error": float(err), "periodic": err <= PERIODIC_TOL, "steps": res.meta["steps"]}
+    st = steady_point(rig, with_rule(rig, excitation_period_s=T, n_rev=2 * n_fit, checked=("Fx",)))
+    X = st.phasors("Fx", (1,))[0]
+    ok = bool(st.converged)
+    return {"gain_N_per_m": float(abs(X)) / z0_m, "phase_rad": float(np.angle(X)),
+            "periodicity_error": st.periodicity_error, "converged": ok, "periodic": ok, "steps": st.steps}
