@@ -75,6 +75,9 @@ def test_an_angle_in_a_rad_key_above_two_pi_is_read_as_degrees():
     check_band("f.toml", "steer_angle_rad", 0.5)                      # radians: fine
     check_band("f.toml", "gain_rad_per_m_s", 30.0)                    # a rate per radian is not an angle
     check_band("f.toml", "k_Nms_per_rad", 30.0)
+    check_band("f.toml", "max_steering_wheel_rad", 4 * math.pi)       # a steering wheel passes one turn
+    with pytest.raises(InputError, match="max_steering_wheel_rad"):
+        check_band("f.toml", "max_steering_wheel_rad", 720.0)
     with pytest.raises(InputError, match="m/s"):
         check_band("f.toml", "speed_kmh", 1e6)
 

@@ -20,6 +20,8 @@ likely slip:
    ``_Nms_per_rad``          0 .. 1e7 N m s/rad
    ``_rad``                  0 .. 2 pi               more is degrees written in a ``_rad`` key
    ``_deg``                  0 .. 360 deg            (a ``_deg`` key holding radians is not detectable)
+   ``steering_wheel..._rad``  0 .. 8 pi              a steering wheel turns up to 4 turns lock to lock
+   ``steering_wheel..._deg``  0 .. 1440 deg          (the only angles allowed past one turn)
    ``_kmh``                  0 .. 400 km/h           road vehicles
    ``_mps``                  0 .. 400/3.6 m/s        road vehicles
    ``_mps2``                 0 .. 200 m/s^2          20 g (gravity in cm/s^2 would be 981)
@@ -42,6 +44,8 @@ import re
 
 from ..errors import InputError
 
+# a steering-wheel angle may pass one turn: lock to lock is at most 4 turns (2 either way on most cars)
+STEERING_WHEEL_TURNS = 4.0
 # suffix -> (lowest nonzero |value|, highest |value|)
 BANDS = {
     "kg": (1e-3, 1e5), "kgm2": (1e-6, 1e6), "N_per_m": (1.0, 1e10), "Nm_per_rad": (1e-3, 1e9),
@@ -75,6 +79,8 @@ def check_band(path, key, value) -> None:
     if unit is None or value == 0.0:
         return
     lo, hi = BANDS[unit]
+    if unit in ("rad", "deg") and "steering_wheel" in str(key):
+        hi *= STEERING_WHEEL_TURNS
     mag = abs(value)
     if lo <= mag <= hi:
         return
