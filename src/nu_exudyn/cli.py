@@ -14,7 +14,6 @@ from typing import Callable
 from .errors import InputError
 
 EXIT_OK, EXIT_STUDY_FAILED, EXIT_USAGE = 0, 1, 2
-LIST_FIGURE_WIDTH = 32
 
 
 class _Parser(argparse.ArgumentParser):
@@ -66,16 +65,12 @@ def _list_args(p):
 
 def cmd_list(args) -> int:
     from .studies import STUDIES
-    import textwrap
+    # columns as wide as their longest entry, so every title starts in one column; one line per study
+    # (scripts read the first word of each line as a study name)
     w_name = max((len(s.name) for s in STUDIES.values()), default=0)
-    # columns as wide as their longest entry, but a long figure reference wraps inside its column
-    # (below the row) rather than pushing every title far right or out of line
-    w_fig = min(LIST_FIGURE_WIDTH, max((len(s.figure) for s in STUDIES.values()), default=0))
+    w_fig = max((len(s.figure) for s in STUDIES.values()), default=0)
     for s in STUDIES.values():
-        fig = textwrap.wrap(s.figure, w_fig) or [""]
-        print(f"{s.name:{w_name}s}  {fig[0]:{w_fig}s}  {s.title}")
-        for more in fig[1:]:
-            print(f"{'':{w_name}s}  {more}")
+        print(f"{s.name:{w_name}s}  {s.figure:{w_fig}s}  {s.title}")
     return EXIT_OK
 
 

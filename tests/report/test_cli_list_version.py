@@ -16,17 +16,11 @@ def test_version(capsys):
 def test_list_rows_aligned(capsys):
     assert main(["list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    starts, figures = set(), {}
-    for s in STUDIES.values():
-        [row] = [i for i, line in enumerate(lines) if line.startswith(s.name + " ")]
-        starts.add(lines[row].index(s.title, len(s.name)))
-        # the figure reference, wrapped lines included, is all there
-        wrapped = [lines[row][len(s.name):lines[row].index(s.title, len(s.name))].strip()]
-        for line in lines[row + 1:]:
-            if not line.startswith(" "):
-                break
-            wrapped.append(line.strip())
-        figures[s.name] = " ".join(wrapped)
-    assert len(starts) == 1, f"titles start in columns {sorted(starts)}"
-    assert figures == {s.name: s.figure for s in STUDIES.values()}
+    assert len(lines) == len(STUDIES)                    # one line per study
+    fig_cols, title_cols = set(), set()
+    for line, s in zip(lines, STUDIES.values()):
+        assert line.split()[0] == s.name
+        fig_cols.add(line.index(s.figure, len(s.name)))
+        title_cols.add(line.index(s.title, line.index(s.figure, len(s.name)) + len(s.figure)))
+    assert len(fig_cols) == 1 and len(title_cols) == 1, (sorted(fig_cols), sorted(title_cols))
     assert any(len(s.figure) > 40 for s in STUDIES.values()), "no long figure name left to test with"
