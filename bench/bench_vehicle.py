@@ -38,7 +38,7 @@ def main(argv=None):
               f"{a.t_end} s, {steps / m['wall_s']:7.0f} steps/s, simulated/wall = {m['sim_per_wall']:.2f}")
         if sparse:
             base = m["sim_per_wall"]
-    from nu_exudyn.params.nonuniformity_data import named_nonuniformity
+    from nu_exudyn.models.catalogue import named_nonuniformity
     from nu_exudyn.params.tyre import load_tyre
     from nu_exudyn.vehicle.rolling_car import RollingCar
     car = RollingCar(nonuniformity=named_nonuniformity("runout", load_tyre("radial_vehicle"), None))

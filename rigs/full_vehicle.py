@@ -14,7 +14,7 @@ import sys
 
 from nu_exudyn.errors import InputError
 from nu_exudyn import scriptargs
-from nu_exudyn.params.nonuniformity_data import named_nonuniformity
+from nu_exudyn.models.catalogue import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.vehicle.assembly import FullVehicle, G

@@ -8,7 +8,9 @@ from .models.nonuniformity import Harmonic, RunoutProfile, Nonuniformity
 from .models.effects import Effect, RadialRunout
 from .models.contact import ContactLaw
 from .models.tyre_body import TYRE_MODELS, check_tyre_model
-from .params.nonuniformity_data import load_force_profile, runout_from_force_profile, named_nonuniformity
+from .params.nonuniformity_data import load_force_profile
+from .models.effects import runout_from_force_profile
+from .models.catalogue import named_nonuniformity
 from .rigs.fixed_axle import (FixedAxleRig, SolverSettings, steady_rolling, steady_state, axle_excitation,
                               make_rig)
 from .rigs.quarter_car import QuarterCarRig

@@ -102,7 +102,7 @@ def test_skipped_and_failed_points_are_recorded(tyre, monkeypatch):
         return real(tyre_, p)
     monkeypatch.setattr(study_run, "chapter5_point", point)
     big = Nonuniformity.first_harmonic_runout(30e-3)       # more runout than the static deflection
-    monkeypatch.setattr("nu_exudyn.params.nonuniformity_data.named_nonuniformity",
+    monkeypatch.setattr("nu_exudyn.models.catalogue.named_nonuniformity",
                         lambda name, t, theta=None: big)
     df = run_study(study, jobs=1)
     by_speed = df.set_index("speed_kmh")

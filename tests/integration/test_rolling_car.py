@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from nu_exudyn.params.vehicle import load_vehicle
-from nu_exudyn.params.nonuniformity_data import named_nonuniformity
+from nu_exudyn.models.catalogue import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.rigs.full_vehicle import straight_run
 from nu_exudyn.vehicle.assembly import G

@@ -3,8 +3,9 @@ import numpy as np
 import pytest
 
 from nu_exudyn import InputError, load_tyre
-from nu_exudyn.params.nonuniformity_data import (load_force_profile, named_nonuniformity,
-                                                 runout_from_force_profile)
+from nu_exudyn.models.catalogue import named_nonuniformity
+from nu_exudyn.models.effects import runout_from_force_profile
+from nu_exudyn.params.nonuniformity_data import load_force_profile
 from nu_exudyn.models.nonuniformity import RunoutEvaluator
 
 

@@ -21,8 +21,8 @@ PHI0 = 1.234                     # the angle at t = 0: not a multiple of 2 pi
 
 
 def _law(orders=()):
-    series = [SimpleNamespace(order=k, amplitude_m=1e-3) for k in orders]
-    return SimpleNamespace(nonuniformity=SimpleNamespace(runout=SimpleNamespace(series=lambda: series)))
+    series = [SimpleNamespace(order=k, amplitude=1e-3) for k in orders]
+    return SimpleNamespace(nonuniformity=SimpleNamespace(terms=lambda channel: series if channel == "rc" else []))
 
 
 class FakeRig:

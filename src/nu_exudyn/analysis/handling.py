@@ -57,7 +57,9 @@ def steady_state_gradients(ay_mps2, steering_wheel_rad, steering_ratio, beta_rad
                 roll_rad=roll_rad)
     ay = np.abs(d["ay_mps2"])
     lo, hi = ay_fit_range_mps2
-    sel = (ay >= lo) & (ay <= hi)
+    # a step aimed at the range's edge lands a rounding error either side of it: count it in
+    edge = 1e-9 * max(abs(lo), abs(hi), 1.0)
+    sel = (ay >= lo - edge) & (ay <= hi + edge)
     if np.count_nonzero(sel) < 2:
         raise InputError(own, "ay_fit_range_mps2", f"fewer than two points with |a_y| in [{lo}, {hi}]")
     sign = np.sign(np.mean(d["ay_mps2"][sel]))  # a right-hand circle: report magnitudes

@@ -1,4 +1,7 @@
-"""Non-uniformities as data: measured radial-force profiles (CSV) and the named catalogue.
+"""Non-uniformities as data files: measured radial-force profiles (CSV) and the catalogue TOML.
+
+This module only reads and validates the files; :mod:`nu_exudyn.models.catalogue` turns a catalogue
+entry into effects (the layers: params below models).
 
 A force profile CSV has '#' comment lines, then the header ``angle_deg,Fz_N`` and one row per sample of
 one revolution (angles strictly increasing within [0, 360)). It becomes a runout profile by dividing the
@@ -12,11 +15,7 @@ import tomllib
 import numpy as np
 
 from ..errors import InputError
-from ..models.effects import CatalogueEntry, catalogue_kinds, effect_for_kind
-from ..models.effects.runout import runout_from_force_profile  # noqa: F401  (public API, see __init__)
-from ..models.nonuniformity import Nonuniformity
 from ..paths import vehicle_dir
-from .tyre import TyreParams
 
 MIN_SAMPLES = 8
 
@@ -67,25 +66,3 @@ def catalogue() -> dict:
         return tomllib.loads(src.read_text())
     except tomllib.TOMLDecodeError as exc:
         raise InputError(src, None, f"malformed TOML ({exc})") from None
-
-
-def named_nonuniformity(name: str, tyre: TyreParams, theta_rad: float | None = None) -> Nonuniformity:
-    """A catalogue entry (or several joined by '+') for a tyre set; theta_rad overrides a stiffness phase.
-
-    Each entry's ``kind`` names the effect that reads it (models/effects registers them by kind)."""
-    cat = catalogue()
-    src = catalogue_dir() / "catalogue.toml"
-    overrides = {} if theta_rad is None else {"theta_rad": theta_rad}
-    effects = []
-    for part in name.split("+"):
-        part = part.strip()
-        if part not in cat:
-            raise InputError("nonuniformity", part, f"unknown name; known: {', '.join(cat)}")
-        e = cat[part]
-        if not isinstance(e, dict):
-            raise InputError(src, part, "expected a table")
-        cls = effect_for_kind(e.get("kind"))
-        if cls is None:
-            raise InputError(src, f"{part}.kind", f"unknown kind {e.get('kind')!r}; known: {', '.join(catalogue_kinds())}")
-        effects.append(cls.from_catalogue(CatalogueEntry(src, part, e, catalogue_dir(), overrides, load_force_profile), tyre))
-    return Nonuniformity(tuple(effects), name)

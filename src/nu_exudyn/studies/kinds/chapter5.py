@@ -16,7 +16,7 @@ POINT_COLUMNS = ("model", "tyre_model", "nonuniformity", "phase_rad", "speed_kmh
 
 def chapter5_point(tyre, point):
     """One chapter-5 operating point; lift-off is recorded as a skipped point with its reason."""
-    from ...params.nonuniformity_data import named_nonuniformity
+    from ...models.catalogue import named_nonuniformity
     from ...rigs.fixed_axle import steady_state, make_rig
     from ...rigs.quarter_car import QuarterCarRig
     model, tyre_model, name, phase, speed_kmh = point
