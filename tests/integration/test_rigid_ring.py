@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nu_exudyn import ContactLaw, Nonuniformity, load_tyre, steady_rolling
-from nu_exudyn.rigs.fixed_axle_ring import RingFixedAxleRig
+from nu_exudyn.rigs.fixed_axle import make_rig
 
 KMH = 1 / 3.6
 
@@ -52,8 +52,8 @@ def test_stiff_light_ring_is_the_single_point_tyre_full_range(radial):
 
 def test_ring_modes_on_fixed_rim_equal_sqrt_k_over_m(radial):
     r = radial.rigid_ring
-    rig = RingFixedAxleRig(radial, Nonuniformity(), radial.Iw_nonuniformity_kgm2, 10.0)
-    got = rig.ring_frequencies_fixed_rim_hz()
+    rig = make_rig(ContactLaw(radial), radial.Iw_nonuniformity_kgm2, 10.0, "rigid_ring")
+    got = rig.body_frequencies_fixed_rim_hz()
     expected = sorted([math.sqrt(r.sidewall_kx_N_per_m / r.ring_mass_kg),
                        math.sqrt(r.sidewall_kz_N_per_m / r.ring_mass_kg),
                        math.sqrt(r.sidewall_krot_Nm_per_rad / r.ring_Iyy_kgm2)])
@@ -71,7 +71,7 @@ def test_unbalance_response_grows_with_speed_squared(radial, tyre_model):
 
 
 def test_ring_static_load_and_residual_stiffness(radial):
-    rig = RingFixedAxleRig(radial, Nonuniformity(), radial.Iw_nonuniformity_kgm2, 20.0)
+    rig = make_rig(ContactLaw(radial), radial.Iw_nonuniformity_kgm2, 20.0, "rigid_ring")
     kz = radial.rigid_ring.sidewall_kz_N_per_m
     # series of sidewall and residual contact stiffness equals the set's CFz
     assert 1 / (1 / kz + 1 / rig.law.constants.CFz0) == pytest.approx(radial.CFz_N_per_m)

@@ -78,3 +78,38 @@ def test_car_is_stable_at_150_kmh():
     late = np.ptp(r[t > 3.0])
     assert early > 1e-3
     assert late < 0.2 * early, f"yaw-rate swing {late:.4f} rad/s 2.5 s after the pulse vs {early:.4f} just after"
+
+
+def test_ring_car_carries_its_weight():
+    """The rigid ring on the front left takes its mass from the wheel: the four contact forces still
+    carry the car's weight (static load balance), and the ring's contact the front-left corner load."""
+    car = RollingCar(vehicle=_centred_car(), tyre_models={"fl": "rigid_ring"})
+    res = car.run(60.0, 1.0, drive=False)
+    late = res["time"] > 0.5
+    fz = sum(res[f"{c}_Fz_N"] for c in ("fl", "fr", "rl", "rr"))
+    assert np.mean(fz[late]) == pytest.approx(car.fv.builder.total_mass_kg * G, rel=5e-3)
+    assert np.mean(res["fl_Fz_N"][late]) == pytest.approx(car.settled["fl_load_N"], rel=5e-3)
+
+
+def test_ring_car_over_single_point_car_as_on_the_fixed_axle(runout_80):
+    """Rigid ring on the front left against the single-point tyre, 0.9 mm runout at 80 km/h: the hub
+    force amplitudes change by the ratio the fixed-axle rig gives for the same tyre (an independent
+    model: ring/single point 1.31 in Fx, 1.02 in Fz there), and Fz by less than 15 %."""
+    from nu_exudyn import ContactLaw, steady_rolling
+    tyre = load_tyre(TYRE)
+    nonuni = named_nonuniformity("runout", tyre, None)
+    ring = straight_run(TYRE, nonuni, 80.0, tyre_model="rigid_ring")
+    assert ring["periodic"] and not ring["lift_off"]
+    assert ring["Fz_amp_N"] == pytest.approx(runout_80["Fz_amp_N"], rel=0.15)
+    law = ContactLaw(tyre, nonuni)
+    axle = {tm: steady_rolling(law, tyre.Iw_nonuniformity_kgm2, 80.0 / 3.6, tyre_model=tm)
+            for tm in ("single_point", "rigid_ring")}
+    for k in ("Fx", "Fz"):
+        axle_ratio = axle["rigid_ring"][f"{k}_pp_N"] / axle["single_point"][f"{k}_pp_N"]
+        assert ring[f"{k}_amp_N"] / runout_80[f"{k}_amp_N"] == pytest.approx(axle_ratio, rel=0.05), k
+
+
+def test_unknown_corner_for_a_tyre_body():
+    from nu_exudyn.errors import InputError
+    with pytest.raises(InputError, match="unknown corner"):
+        RollingCar(tyre_models={"front": "rigid_ring"})

@@ -1,24 +1,28 @@
-"""Fixed-axle uniformity rig in Exudyn (thesis Figs. 4.8, 5.1).
+"""Fixed-axle uniformity rig in Exudyn (thesis Figs. 4.8, 5.1), for any tyre body.
 
 The rim sits at a prescribed axle height r(t) and moves forward at constant speed V; the wheel is free
-to spin (one rotational DOF, inertia Iw) and carries the single-point non-uniform tyre. The three
-states [phi, Omega, u] — wheel angle, spin speed and the tyre's longitudinal deflection — are one
-Exudyn ``NodeGenericODE1`` integrated by Exudyn's DOPRI5 solver with adaptive steps; the contact law
-enters through the ``ObjectGenericODE1`` right-hand-side user function. (An ODE1 form because the
-explicit solvers are ~4x faster here than an ODE2 wheel coupled to an ODE1 tyre state, and no joint is
-needed on a fixed axle.)
+to spin (one rotational DOF theta_w, inertia Iw less what the tyre body takes) and carries a tyre body
+(:mod:`~nu_exudyn.models.tyre_body`): the single-point tyre acts on the rim, the rigid ring adds its
+coordinates [ring_x, ring_z, ring_rot] (relative to the fixed rim centre) on sidewall springs. The rig
+holds speed, axle motion and inertia; the system (:mod:`._inplane`) is the wheel's and the body's
+coordinates plus the tread state u, integrated by Exudyn's DOPRI5 with adaptive steps. The single-point
+tyre has no elasticity of its own, so its [theta_w, Omega, u] is one first-order node (fast); the ring
+is an ODE2 node with the sidewall matrices plus the tread ODE1.
+Forces reported (Fx, Fz) are those on the rim, what the axle measures: the contact forces plus the
+unbalance for the single-point tyre, the sidewall forces for the ring.
 """
 from dataclasses import dataclass, asdict
 import math
 
 import exudyn as exu
-from exudyn.itemInterface import NodeGenericODE1, ObjectGenericODE1, SensorNode
 import numpy as np
 
 from ..analysis.periodic import revolutions, peak_to_peak, harmonics, periodicity_error, sine_fit
+from ..errors import InputError
 from ..models.contact import ContactLaw
+from ..models.tyre_body import SinglePoint, tyre_body
 from ..results import Result
-from ._solve import solve_dopri5
+from ._inplane import InPlaneSystem, block_arrays, place
 
 
 @dataclass(frozen=True)
@@ -49,72 +53,125 @@ class AxleMotion:
 
 
 class FixedAxleRig:
-    """One fixed-axle operating point: tyre law, wheel inertia, speed, axle motion."""
+    """One fixed-axle operating point: tyre body, wheel inertia, speed, axle motion.
+
+    ``body``: a :class:`~nu_exudyn.models.tyre_body.TyreBody`; None: the single-point tyre carrying
+    ``law`` (the body's own law is used otherwise, ``law`` only names the tyre set then).
+    """
 
     def __init__(self, law: ContactLaw, Iw_kgm2: float, speed_mps: float,
-                 axle: AxleMotion = AxleMotion(), solver: SolverSettings = SolverSettings()):
-        self.law = law
+                 axle: AxleMotion = AxleMotion(), solver: SolverSettings = SolverSettings(), body=None):
+        self.body = body if body is not None else SinglePoint(law.tyre, law=law)
+        if axle.z0_m and self.body.coordinates:
+            raise InputError("fixed axle", self.body.name,
+                             "axle motion moves the rim under a body with own coordinates: not modelled")
+        self.law = self.body.law
+        self.tyre = self.law.tyre
         self.Iw = float(Iw_kgm2)
         self.V = float(speed_mps)
         self.axle = axle
         self.solver = solver
-        self.r_nom = law.tyre.axle_height_m
+        self.r_nom = self.tyre.axle_height_m
+        self.names = ("theta_w",) + self.body.coordinates
+        n = len(self.names)
+        M, K, D = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+        M[0, 0] = self.Iw - self.body.spin_inertia_kgm2       # the rim: the body carries the rest
+        self.rows = place(self.body, M, K, D, (None, None, 0), 1)
+        self.contact_rows = tuple(self.rows[i] for i in self.body.contact_slots)
+        self.system = InPlaneSystem(M, K, D, self._forces)
+
+    def _forces(self, t, q, q_t, u):
+        ix, iz, ith = self.contact_rows
+        vx = self.V + q_t[ix] if ix is not None else self.V
+        r = self.axle.r(self.r_nom, t) + (q[iz] if iz is not None else 0.0)
+        Fx, Fz, dudt, My = self.body.contact(q[ith], q_t[ith], vx, r, u)
+        f = [0.0] * len(self.names)
+        if ix is not None:
+            f[ix] += Fx
+        if iz is not None:
+            f[iz] += Fz
+        f[ith] += My
+        return f, dudt
 
     def run(self, t_end: float, x0, period_s: float) -> Result:
-        """Integrate from state x0 = [phi, Omega, u] over [0, t_end]; record every step."""
-        law, Iw, V, axle, r_nom = self.law, self.Iw, self.V, self.axle, self.r_nom
-
-        def rhs(mbs, t, itemNumber, q):
-            Fx, Fz, dudt, My = law(q[0], q[1], V, axle.r(r_nom, t), q[2])
-            return [q[1], My / Iw, dudt]
-
-        SC = exu.SystemContainer()
-        mbs = SC.AddSystem()
-        node = mbs.AddNode(NodeGenericODE1(referenceCoordinates=[0.0, 0.0, 0.0],
-                                           initialCoordinates=[float(v) for v in x0],
-                                           numberOfODE1Coordinates=3))
-        mbs.AddObject(ObjectGenericODE1(nodeNumbers=[node], rhsUserFunction=rhs))
-        sensor = mbs.AddSensor(SensorNode(nodeNumber=node, outputVariableType=exu.OutputVariableType.Coordinates,
-                                          storeInternal=True, writeToFile=False))
-        mbs.Assemble()
-
-        s = self.solver
-        solve_dopri5(mbs, t_end, min(s.max_step_s, period_s / s.steps_per_period_max), s, f"fixed axle, V = {V:.3f} m/s")
-        data = mbs.GetSensorStoredData(sensor)
-        t, phi, Om, u = data[:, 0], data[:, 1], data[:, 2], data[:, 3]
-        r = np.array([axle.r(r_nom, ti_) for ti_ in t])
-        states = {"phi": phi, "Omega": Om, "u": u, "r": r}
-        Fx, Fz = self.rim_forces(states)
+        """Integrate from state x0 = [coordinates, their rates, u] over [0, t_end]; record every step."""
+        s, V = self.solver, self.V
+        t, q, v, u = self.system.run(t_end, x0, min(s.max_step_s, period_s / s.steps_per_period_max), s,
+                                     f"fixed axle ({self.body.name}), V = {V:.3f} m/s")
+        states = {**{k: q[i] for i, k in enumerate(self.names)}, **{k + "_t": v[i] for i, k in enumerate(self.names)},
+                  "u": u, "r": np.array([self.axle.r(self.r_nom, ti_) for ti_ in t])}
+        ith = self.contact_rows[2]
+        contact = self._contact_arrays(states)
+        units = {k: ("rad" if k.startswith("theta") or k.endswith("rot") else "m") for k in self.names}
+        units.update({k + "_t": units[k] + "/s" for k in self.names})
         return Result(
-            channels={"time": t, **states, "Fx": Fx, "Fz": Fz},
-            units={"time": "s", "phi": "rad", "Omega": "rad/s", "u": "m", "r": "m", "Fx": "N", "Fz": "N"},
-            meta={"rig": "fixed_axle", "tyre": law.tyre.name, "tyre_hash": law.tyre.content_hash,
-                  "speed_mps": V, "Iw_kgm2": Iw, "axle": asdict(axle), "solver": s.as_dict(),
-                  "exudyn": exu.__version__, "steps": int(len(t) - 1),
-                  "final_state": [float(phi[-1]), float(Om[-1]), float(u[-1])]})
+            channels={"time": t, **states, "phi": q[ith], "Omega": v[ith], **self.output_channels(states),
+                      "Fx_contact": contact[0], "Fz_contact": contact[1]},
+            units={"time": "s", **units, "phi": "rad", "Omega": "rad/s", "u": "m", "r": "m", "Fx": "N", "Fz": "N",
+                   "Fx_contact": "N", "Fz_contact": "N"},
+            meta={"rig": "fixed_axle", "tyre_model": self.body.name, "tyre": self.tyre.name,
+                  "tyre_hash": self.tyre.content_hash, "speed_mps": V, "Iw_kgm2": self.Iw,
+                  "axle": asdict(self.axle), "solver": s.as_dict(), "exudyn": exu.__version__,
+                  "steps": int(len(t) - 1),
+                  "final_state": [float(x[-1]) for x in (*q, *v)] + [float(u[-1])]})
 
-    state_channels = ("phi", "Omega", "u", "r")
+    @property
+    def state_channels(self):
+        return self.names + tuple(k + "_t" for k in self.names) + ("u", "r")
+
     output_units = {"Fx": "N", "Fz": "N"}
 
+    def _block(self, states):
+        q = [states[k] for k in self.names]
+        return block_arrays(self.rows, q, [states[k + "_t"] for k in self.names])
+
+    def _contact_state(self, states):
+        """(phi, Omega, vx, r, u) arrays of the contact body."""
+        ix, iz, ith = (self.names[i] if i is not None else None for i in self.contact_rows)
+        vx = self.V + (states[ix + "_t"] if ix else 0.0)
+        r = states["r"] + (states[iz] if iz else 0.0)
+        return states[ith], states[ith + "_t"], vx, r, states["u"]
+
+    def _contact_arrays(self, states):
+        return self.body.contact_arrays(*self._contact_state(states))
+
     def output_channels(self, states: dict) -> dict:
+        """Forces on the rim (what the axle measures), from state arrays."""
         return dict(zip(("Fx", "Fz"), self.rim_forces(states)))
 
     def contact_fz(self, states: dict):
         """Road-on-tyre radial force (no unbalance): zero where the tyre has left the road."""
-        return self.law.evaluate(states["phi"], states["Omega"], self.V, states["r"], states["u"])["Fz_N"]
+        return self.law.evaluate(*self._contact_state(states))["Fz_N"]
 
     def rim_forces(self, states: dict):
-        """Forces on the rim from state arrays: the contact forces plus the unbalance's centrifugal force
-        (the axle holds both)."""
-        law = self.law
-        f = law.evaluate(states["phi"], states["Omega"], self.V, states["r"], states["u"])
-        ux, uz = law.nonuniformity.unbalance_force(states["phi"], states["Omega"])
-        return f["Fx_N"] + ux, f["Fz_N"] + uz
+        """Forces on the rim from state arrays: for the single-point tyre the contact forces plus the
+        unbalance's centrifugal force (the axle holds both), for the ring the sidewall forces."""
+        qb, vb = self._block(states)
+        return self.body.rim_force(qb, vb, *self._contact_arrays(states))
 
     def start(self):
-        """Initial state on the linear periodic solution, the time its residual transient needs, Omega0."""
-        lin, x0 = _linear_start(self.law, self.Iw, self.V, self.axle)
-        return x0, SETTLE_FACTOR / lin.slowest_decay_rate, lin.Omega0
+        """Initial state, the time its residual transient needs, Omega0."""
+        if not self.body.coordinates:
+            # the linearised fixed axle (models.linear) is the rim-only system: start on its periodic
+            # solution, so that little transient is left
+            lin, x0 = _linear_start(self.law, self.Iw, self.V, self.axle)
+            return x0, SETTLE_FACTOR / lin.slowest_decay_rate, lin.Omega0
+        # the body's static position under Fz0, free rolling; settle over its slowest modes and the
+        # wheel-tread mode (V / 2 sigma of the whole tyre)
+        Om0 = self.V / self.law.re0_m
+        q_own, v_own = self.body.static_state(self.tyre.Fz0_N, Om0)
+        rates = self.body.decay_rates() + [self.V / (2 * self.tyre.sigma_kappa_m)]
+        return [0.0, *q_own, Om0, *v_own, 0.0], SETTLE_FACTOR / min(rates), Om0
+
+    def body_frequencies_fixed_rim_hz(self) -> np.ndarray:
+        """In-plane natural frequencies of the tyre body on a fixed (non-rotating) rim, no road contact,
+        from Exudyn's ODE2 eigenvalue analysis (rim spin coordinate constrained); none for a body
+        without coordinates."""
+        if not self.body.coordinates:
+            return np.array([])
+        mbs, _ = self.system.build([0.0] * (2 * len(self.names) + 1), with_contact=False)
+        values, _ = mbs.ComputeODE2Eigenvalues(constrainedCoordinates=[0], convert2Frequencies=True)
+        return np.sort(np.asarray(values))
 
 
 # ---- operating points ----------------------------------------------------------------------------
@@ -153,12 +210,10 @@ def significant_order(nonuniformity, rel: float = 0.01) -> int:
 
 def make_rig(law: ContactLaw, Iw_kgm2: float, speed_mps: float, tyre_model: str = "single_point",
              solver: SolverSettings = SolverSettings()):
-    """The fixed-axle rig for a tyre body: ``single_point`` (thesis) or ``rigid_ring``."""
-    from ..models.tyre_body import check_tyre_model
-    if check_tyre_model(tyre_model) == "rigid_ring":
-        from .fixed_axle_ring import RingFixedAxleRig
-        return RingFixedAxleRig(law.tyre, law.nonuniformity, Iw_kgm2, speed_mps, solver=solver)
-    return FixedAxleRig(law, Iw_kgm2, speed_mps, solver=solver)
+    """The fixed-axle rig for a tyre body by name (models.tyre_body.TYRE_MODELS), built from
+    ``law.tyre`` and ``law.nonuniformity``."""
+    body = tyre_body(tyre_model, law.tyre, law.nonuniformity)
+    return FixedAxleRig(body.law, Iw_kgm2, speed_mps, solver=solver, body=body)
 
 
 def steady_rolling(law: ContactLaw, Iw_kgm2: float, speed_mps: float,

@@ -75,12 +75,15 @@ def synchronous_average(t, phi, x, window, n_rev):
 
 
 def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = 1e-3,
-                 settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False) -> dict:
-    """One operating point: scalars with units in their names (see the module docstring)."""
+                 settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
+                 tyre_model: str = "single_point") -> dict:
+    """One operating point: scalars with units in their names (see the module docstring).
+    ``tyre_model``: the tyre body (models.tyre_body) of the non-uniform front-left tyre."""
     from ..vehicle.rolling_car import RollingCar
     if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
         raise ValueError(f"speed_kmh must be > 0 for straight running, got {speed_kmh!r}")
-    car = RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case))
+    car = RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case),
+                     tyre_models={"fl": tyre_model})
     V = speed_kmh / 3.6
     T = 2 * math.pi * car.tyres["fl"].law.re0_m / V
     n = max(n_rev, int(math.ceil(MIN_WINDOW_S / T)))

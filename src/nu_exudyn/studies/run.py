@@ -58,9 +58,7 @@ def _chapter5_point(tyre, point):
 def _full_vehicle_point(tyre, tyre_model, nonuni, speed_kmh):
     """Straight running of the full car; a run that does not settle is a failed point."""
     from ..rigs.full_vehicle import straight_run
-    if tyre_model != "single_point":
-        raise ValueError(f"the full vehicle carries the single-point tyre only, not {tyre_model!r}")
-    out = straight_run(tyre.name, nonuni, speed_kmh)
+    out = straight_run(tyre.name, nonuni, speed_kmh, tyre_model=tyre_model)
     if out["periodicity_error"] > 0.5:
         # at walking speed the staggered longitudinal tyre loop is barely damped (|V|/sigma ~ 4/s)
         # and the run does not settle: its amplitudes are not a steady state
@@ -230,10 +228,9 @@ def study_summary(study: Study, df: pd.DataFrame, tyre: TyreParams | None = None
 
 def ring_resonances(params: TyreParams, Iw: float, v_max_kmh: float) -> dict:
     """Ring modes on a fixed rim (Exudyn eigen-analysis) and the speeds where wheel orders 1-4 meet them."""
-    from ..models.nonuniformity import Nonuniformity
-    from ..rigs.fixed_axle_ring import RingFixedAxleRig
-    rig = RingFixedAxleRig(params, Nonuniformity(), Iw, 10.0)
-    freqs = rig.ring_frequencies_fixed_rim_hz()
+    from ..rigs.fixed_axle import make_rig
+    rig = make_rig(ContactLaw(params), Iw, 10.0, "rigid_ring")
+    freqs = rig.body_frequencies_fixed_rim_hz()
     names = ("ring_rotation_hz", "ring_translation_1_hz", "ring_translation_2_hz")
     out = {n: float(f) for n, f in zip(names, freqs)}
     crossings = []

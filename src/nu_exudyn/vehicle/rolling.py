@@ -18,6 +18,11 @@ Each wheel carries one tyre whose forces act on the wheel body (ISO 8855 road fr
 * moments about the wheel centre: horizontal forces act at the contact point, shifted along the heading
   by drc/dphi, which gives the thesis's moment -Fz drc/dphi about the axle (eq. 4.11).
 
+The tyre body (:mod:`~nu_exudyn.models.tyre_body`) decides what the contact acts on: the single-point
+tyre's on the wheel itself, the rigid ring's on a ring body that :meth:`TyreBody.attach` puts on the wheel
+through the in-plane sidewalls (x, z along the wheel's axes, spin). Drive and brake torques and their
+hub reactions always act on the rim (the wheel body and its spin coordinate).
+
 Wheel spin is its own coordinate: the wheel body stays locked to its hub (it carries the wheel's mass
 and tilt inertia) and a ``Node1D`` with the spin inertia Iyy carries the rotation angle phi and rate
 Omega; the tyre's moment about the axle acts on it, the rest of the moment and the forces on the wheel
@@ -42,8 +47,8 @@ from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNode
                                   VObjectConnectorCartesianSpringDamper as VCartesian,
                                   VObjectRotationalMass1D as VRotor)
 
-from ..models.contact import ContactLaw
 from ..models.magic_formula import MagicFormulaTyre
+from ..models.tyre_body import TyreBody, WheelCarrier
 
 LONGITUDINAL_MODELS = ("contact_law", "magic_formula")
 #: spin-rate scale [rad/s] of the smooth brake (torque = -T tanh(Omega_rel/scale)): a dry-friction
@@ -91,19 +96,21 @@ class CarTyre:
     steps the slip states over h and sets the horizontal force and torque loads for that step.
     """
 
-    def __init__(self, name, law: ContactLaw, mf: MagicFormulaTyre, longitudinal, wheel_node, spin_inertia_kgm2):
+    def __init__(self, name, body: TyreBody, mf: MagicFormulaTyre, longitudinal):
         if longitudinal not in LONGITUDINAL_MODELS:
             raise ValueError(f"longitudinal tyre model {longitudinal!r}: expected one of {LONGITUDINAL_MODELS}")
-        self.name, self.law, self.mf, self.longitudinal = name, law, mf, longitudinal
-        self.wheel_node = wheel_node
-        self.Iyy = float(spin_inertia_kgm2)
-        self.spin_node = None
+        self.name, self.body, self.mf, self.longitudinal = name, body, mf, longitudinal
+        self.law = law = body.law
+        self.rim = self.contact = None     # WheelCarrier of the rim and of the contact body: see attach()
+        self.wheel_node = self.spin_node = None     # the contact body's node and spin coordinate
+        self.Iyy = 0.0                     # the contact body's spin inertia
         self.state = [0.0, 0.0]            # [u (contact law) or kappa' (MF), alpha'] at the step start
         self.last = None                   # outputs of the last advance()
         self._sigma = law.constants.sigma
         n = law.nonuniformity
         self._uniform = not (n.runout or n.cfza_N_per_m or n.re_var_m or n.unbalance_kgm)
-        self._loads = None
+        self._loads = self._rim_loads = None
+        self.masses = ()                   # (node, mass) of every body of the corner below the hub
         self.spring = None
         self._cos_camber = None           # of the step start: see vertical()
 
@@ -113,6 +120,10 @@ class CarTyre:
 
     def spin_rate(self, mbs) -> float:
         return float(mbs.GetNodeOutput(self.spin_node, _COORD_T))
+
+    def rim_spin_rate(self, mbs) -> float:
+        """Spin rate of the rim (where drive and brake act) [rad/s]."""
+        return float(mbs.GetNodeOutput(self.rim.spin_node, _COORD_T))
 
     def vertical(self, mbs, height=None) -> float:
         """Fz [N] of the contact law at the wheel's current loaded radius (``height``: wheel-centre
@@ -172,11 +183,20 @@ class CarTyre:
             F = [F[i] + ub_x * ex[i] - ub_z * d[i] for i in range(3)]
         M_axle = _dot(M, a)
         gyro = _cross(w, a)             # -Iyy Omega (omega x a): the hub turns the spinning wheel
-        M_body = [M[i] + (hub_torque_Nm - M_axle) * a[i] - self.Iyy * Omega * gyro[i] for i in range(3)]
+        if self._rim_loads is None:     # the contact acts on the rim
+            M_body = [M[i] + (hub_torque_Nm - M_axle) * a[i] - self.Iyy * Omega * gyro[i] for i in range(3)]
+            spin = M_axle + spin_torque_Nm
+        else:
+            M_body = [M[i] - M_axle * a[i] - self.Iyy * Omega * gyro[i] for i in range(3)]
+            spin = M_axle
+            I_rim, Om_rim = self.rim.spin_inertia_kgm2, self.rim_spin_rate(mbs)
+            mbs.SetLoadParameter(self._rim_loads[0], "loadVector",
+                                 [hub_torque_Nm * a[i] - I_rim * Om_rim * gyro[i] for i in range(3)])
+            mbs.SetLoadParameter(self._rim_loads[1], "load", spin_torque_Nm)
         if self._loads is not None:
             mbs.SetLoadParameter(self._loads[0], "loadVector", F)
             mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
-            mbs.SetLoadParameter(self._loads[2], "load", M_axle + spin_torque_Nm)
+            mbs.SetLoadParameter(self._loads[2], "load", spin)
         self.last = {"force": F, "torque": M, "Fx_N": Fx, "Fy_N": Fy, "Fz_N": Fz, "Mz_Nm": Mz, "r_m": r,
                      "V_mps": V, "Omega_radps": Omega, "phi_rad": phi, "gamma_rad": gamma,
                      "kappa_lag": kappa_lag, "alpha_lag_rad": alpha_lag,
@@ -184,28 +204,56 @@ class CarTyre:
                      "hub_omega_axle_radps": _dot(w, a)}
         return self.last
 
-    def attach(self, builder, wheel_body, road_point):
-        """The spin coordinate, the vertical spring (road point below the wheel -> wheel centre) and
-        the loads: force and torque on the wheel body, torque on the spin coordinate."""
+    def attach(self, builder, wheel_body, road_point, spin_inertia_kgm2, wheel_mass_kg):
+        """The rim's spin coordinate (``spin_inertia_kgm2`` less the body's), the tyre body on the wheel,
+        the vertical spring (road point below the contact body -> its centre) and the loads: force and
+        torque on the contact body, torque on its spin coordinate (and on the rim's, if separate)."""
         mbs = builder.mbs
-        node = self.wheel_node
-        self.spin_node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0],
-                                            initialVelocities=[0.0]))
-        mbs.AddObject(ObjectRotationalMass1D(nodeNumber=self.spin_node, inertia=self.Iyy,
-                                             visualization=VRotor(show=False)))
-        m_spin = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=self.spin_node, coordinate=0))
+        wheel_node = builder.node(wheel_body)
+        rim_spin = self._spin_coordinate(mbs, spin_inertia_kgm2 - self.body.spin_inertia_kgm2)
+        self.rim = WheelCarrier(builder=builder, body=wheel_body, node=wheel_node, spin_node=rim_spin,
+                                spin_inertia_kgm2=spin_inertia_kgm2 - self.body.spin_inertia_kgm2,
+                                masses=((wheel_node, wheel_mass_kg - self.body.mass_kg),))
+        self.contact = c = self.body.attach(self.rim)
+        self.wheel_node, self.spin_node, self.Iyy = c.node, c.spin_node, float(c.spin_inertia_kgm2)
+        self.masses = self.rim.masses + (c.masses if c is not self.rim else ())
         m_road = mbs.AddMarker(MarkerBodyPosition(bodyNumber=builder.ground, localPosition=list(map(float, road_point))))
-        m_wheel = mbs.AddMarker(MarkerNodePosition(nodeNumber=node))
+        m_wheel = mbs.AddMarker(MarkerNodePosition(nodeNumber=c.node))
 
         def spring(mbs_, t, item, displacement, velocity, stiffness, damping, offset):
-            # the road point is at z = 0, so displacement[2] is the wheel-centre height; Exudyn applies -f
-            # to marker 1, so f = -Fz ez pushes the wheel up
+            # the road point is at z = 0, so displacement[2] is the contact body's centre height; Exudyn
+            # applies -f to marker 1, so f = -Fz ez pushes the wheel up
             return [0.0, 0.0, -self.vertical(mbs_, displacement[2])]
 
         self.spring = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
             markerNumbers=[m_road, m_wheel], stiffness=[0.0, 0.0, self.law.constants.CFz0],
             springForceUserFunction=spring, visualization=VCartesian(show=False)))
-        f = mbs.CreateForce(itemNumber=wheel_body, localPosition=[0.0, 0.0, 0.0], show=False)
-        m = mbs.CreateTorque(itemNumber=wheel_body, show=False)
-        spin = mbs.AddLoad(LoadCoordinate(markerNumber=m_spin, load=0.0))
+        f = mbs.CreateForce(itemNumber=c.body, localPosition=[0.0, 0.0, 0.0], show=False)
+        m = mbs.CreateTorque(itemNumber=c.body, show=False)
+        spin = mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, c.spin_node), load=0.0))
         self._loads = (f, m, spin)
+        if c is not self.rim:
+            self._rim_loads = (mbs.CreateTorque(itemNumber=wheel_body, show=False),
+                               mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, rim_spin), load=0.0)))
+
+    def contact_height(self, wheel_centre_height_m, Fz_N) -> float:
+        """Static height of the contact body's centre over the road for a wheel-centre height."""
+        return wheel_centre_height_m + self.body.static_lift(Fz_N)
+
+    def set_initial_state(self, mbs, wheel_coordinates, Fz_N, speed_mps, Omega):
+        """Spin coordinates at Omega, a separate contact body where the body puts it."""
+        for node in {self.rim.spin_node, self.spin_node}:
+            mbs.SetNodeParameter(node, "initialCoordinates", [0.0])
+            mbs.SetNodeParameter(node, "initialVelocities", [float(Omega)])
+        if self.contact.initial_state is not None:
+            self.contact.initial_state(mbs, wheel_coordinates, Fz_N, speed_mps, Omega)
+
+    @staticmethod
+    def _spin_coordinate(mbs, inertia):
+        node = mbs.AddNode(Node1D(referenceCoordinates=[0.0], initialCoordinates=[0.0], initialVelocities=[0.0]))
+        mbs.AddObject(ObjectRotationalMass1D(nodeNumber=node, inertia=float(inertia), visualization=VRotor(show=False)))
+        return node
+
+    @staticmethod
+    def _spin_marker(mbs, node):
+        return mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))

@@ -6,8 +6,9 @@ cruise control on the forward speed (reaction on the chassis: a body-mounted fin
 between wheels and hubs with the front/rear split of Table A.2, and integrates with generalized-alpha.
 :meth:`RollingCar.run` returns a :class:`~nu_exudyn.results.Result` of time histories in SI units:
 chassis CoG position/velocity/acceleration and attitude, the rack's lateral acceleration relative to
-the chassis at the rack centre, the front-left hub force (from the wheel's equation of motion:
-tyre force + unbalance + weight - m a), and each tyre's forces and slips.
+the chassis at the rack centre, the front-left hub force (from the equations of motion of the bodies
+below the hub, the wheel and its tyre body's: tyre force + unbalance + weight - m a), and each tyre's
+forces and slips. Any tyre body (:mod:`~nu_exudyn.models.tyre_body`) goes on any corner (``tyre_models``).
 """
 import math
 import time as _time
@@ -15,9 +16,10 @@ import time as _time
 import exudyn as exu
 import numpy as np
 
-from ..models.contact import ContactLaw
+from ..errors import InputError
 from ..models.magic_formula import MagicFormulaTyre
 from ..models.nonuniformity import Nonuniformity
+from ..models.tyre_body import tyre_body
 from ..params.tyre import load_tyre
 from ..params.vehicle import load_vehicle
 from ..results import Result
@@ -38,11 +40,12 @@ class RollingCar:
     ``brake(t)`` -> share of the maximum brake torque [0..1]; ``drive``: a controller with
     ``step(dt, v_mps) -> torque_Nm`` (default: :meth:`default_cruise` at the start speed);
     ``drive=False``: no drive torque.
+    ``tyre_models``: corner -> tyre body name (models.tyre_body.TYRE_MODELS); others single point.
     """
 
     def __init__(self, vehicle=None, case="unloaded", tyre="radial_vehicle", nonuniformity=None,
                  nonuniform_corner="fl", longitudinal="magic_formula", nonuniform_longitudinal="contact_law",
-                 mf_file=None, preload=None):
+                 mf_file=None, preload=None, tyre_models=None):
         self.vehicle = car = vehicle if vehicle is not None else load_vehicle()
         self.case = case
         self.tyre = load_tyre(tyre)
@@ -50,6 +53,12 @@ class RollingCar:
             raise ValueError(f"nonuniform_corner {nonuniform_corner!r}: expected one of {CORNERS}")
         self.nonuniformity = nonuniformity or Nonuniformity()
         self.nonuniform_corner = nonuniform_corner
+        tyre_models = dict(tyre_models or {})
+        unknown = set(tyre_models) - set(CORNERS)
+        if unknown:
+            raise InputError("tyre_models", ", ".join(sorted(unknown)), f"unknown corner; known: {', '.join(CORNERS)}")
+        bodies = {n: tyre_body(tyre_models.get(n, "single_point"), self.tyre,
+                               self.nonuniformity if n == nonuniform_corner else None) for n in CORNERS}
         standing = FullVehicle(car, case=case, tyre=tyre, preload=preload, tyre_free_radius_m=self.tyre.rf0_m)
         self.settled = standing.static_equilibrium()
         self._standing = standing
@@ -65,19 +74,20 @@ class RollingCar:
             mbs.SetObjectParameter(c.wheel, "inertia", inertia)
         self.tyres = {}
         for name, c in self.fv.corners.items():
-            nonuni = self.nonuniformity if name == nonuniform_corner else None
-            law = ContactLaw(self.tyre, nonuni)
+            body = bodies[name]
+            if body.mass_kg:
+                # the body takes its mass from the wheel (the wheel data hold rim + tyre)
+                mbs.SetObjectParameter(c.wheel, "mass", car.wheel.mass_kg - body.mass_kg)
+                b.total_mass_kg -= body.mass_kg       # the body's own adds it back
             side = "left" if name[1] == "l" else "right"
             mf = MagicFormulaTyre.from_file(mf_file, side=side)
-            t = CarTyre(name, law, mf, nonuniform_longitudinal if nonuni is not None else longitudinal,
-                        b.node(c.wheel), spin_inertia)
-            t.attach(b, c.wheel, (c.contact_point[0], c.contact_point[1], 0.0))
+            t = CarTyre(name, body, mf, nonuniform_longitudinal if name == nonuniform_corner else longitudinal)
+            t.attach(b, c.wheel, (c.contact_point[0], c.contact_point[1], 0.0), spin_inertia, car.wheel.mass_kg)
             self.tyres[name] = t
         self.drive = None
         self.brake = None
         self.anti_lock = None
         self._add_drive_and_brakes()
-        self._wheel_mass = car.wheel.mass_kg
 
     # ---- drive and brakes ----
     def _add_drive_and_brakes(self):
@@ -97,7 +107,7 @@ class RollingCar:
                 share = g.brake_front_share if name[0] == "f" else 1.0 - g.brake_front_share
                 level = demand
                 o = tyre.last
-                rel = tyre.spin_rate(self.mbs) - (o["hub_omega_axle_radps"] if o else 0.0)
+                rel = tyre.rim_spin_rate(self.mbs) - (o["hub_omega_axle_radps"] if o else 0.0)
                 if self.anti_lock is not None and o:
                     level *= self.anti_lock.update(name, h, o["kappa_kinematic"], o["V_mps"])
                 Tb = -0.5 * share * g.max_brake_torque_Nm * level * math.tanh(rel / BRAKE_SPIN_SCALE_RADPS)
@@ -122,9 +132,10 @@ class RollingCar:
         for name, t in self.tyres.items():
             t.state = [0.0, 0.0]
             c = self.fv.corners[name]
-            z = self.settled[f"{name}_wheel_centre_dz_m"] + c.wheel_centre[2]
-            dst.SetNodeParameter(t.spin_node, "initialCoordinates", [0.0])
-            dst.SetNodeParameter(t.spin_node, "initialVelocities", [speed_mps / self._effective_radius(t.law, z)])
+            Fz = self.settled[f"{name}_load_N"]
+            z = t.contact_height(self.settled[f"{name}_wheel_centre_dz_m"] + c.wheel_centre[2], Fz)
+            wheel_q = np.atleast_1d(np.asarray(src.GetNodeOutput(t.rim.node, _COORD), float))
+            t.set_initial_state(dst, wheel_q, Fz, speed_mps, speed_mps / self._effective_radius(t.law, z))
         dst.Assemble()
         for t in self.tyres.values():
             t.advance(dst, 0.0)        # loads of the initial state
@@ -183,7 +194,6 @@ class RollingCar:
         rack_node = self.builder.node(rack.rack)
         rack_local = self.builder.local(fv.chassis, rack.centre)
         fl = self.tyres[self.nonuniform_corner]
-        m_w = self._wheel_mass
         steer_fn = None
         if steer is not None:
             steer_fn = (lambda t, st, sig=steer: sig(t)) if hasattr(steer, "sample") else steer
@@ -254,7 +264,7 @@ class RollingCar:
             rec["beta"].append(math.atan2(vyb, vb) if abs(vb) > 0.1 else 0.0)
             rec["delta_sw"].append(rack.steering_wheel_angle_rad() if hasattr(rack, "steering_wheel_angle_rad") else 0.0)
             for corner in ("fl", "fr", "rl", "rr"):
-                Rw = mbs_.GetNodeOutput(self.tyres[corner].wheel_node, _ROT)
+                Rw = mbs_.GetNodeOutput(self.tyres[corner].rim.node, _ROT)
                 rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
             rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
             for name, tyre in self.tyres.items():
@@ -265,8 +275,11 @@ class RollingCar:
                              ("kappa", "kappa_lag"), ("alpha", "alpha_lag_rad"), ("phi", "phi_rad")):
                     rec[f"{name}_{q}"].append(o[k])
                 if tyre is fl:
-                    a_w = np.asarray(mbs_.GetNodeOutput(tyre.wheel_node, _ACC))
-                    F_hub = np.array(o["force"]) + np.array([0.0, 0.0, o["Fz_N"] - m_w * G]) - m_w * a_w
+                    # the hub holds the corner's bodies below it (wheel, and the tyre body's) against the
+                    # tyre's forces, their weight and their inertia
+                    F_hub = np.array(o["force"]) + np.array([0.0, 0.0, o["Fz_N"]])
+                    for node, m in tyre.masses:
+                        F_hub -= m * (np.asarray(mbs_.GetNodeOutput(node, _ACC)) + np.array([0.0, 0.0, G]))
                     rec["hub_Fx"].append(F_hub[0])
                     rec["hub_Fy"].append(F_hub[1])
                     rec["hub_Fz"].append(F_hub[2])
