@@ -4,6 +4,7 @@ steering-rack accelerations, hub forces), or its static equilibrium and eigenfre
 
     python rigs/full_vehicle.py --speed-kmh 80 --nonuniformity runout      # straight run (default)
     python rigs/full_vehicle.py --speed-kmh 60 --nonuniformity none        # uniform tyres
+    python rigs/full_vehicle.py --speed-kmh 80 --tyre-model rigid_ring     # the ring on the front left
     python rigs/full_vehicle.py --static --case loaded                     # corner loads, ride heights, modes
 
 A thin script over the package API. Exit code 2 on bad input (one line naming the file and key).
@@ -13,6 +14,7 @@ import math
 import sys
 
 from nu_exudyn.errors import InputError
+from nu_exudyn.models.tyre_body import check_tyre_model
 from nu_exudyn.scriptargs import positive_number
 from nu_exudyn.params.nonuniformity_data import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
@@ -44,6 +46,8 @@ def main(argv=None):
     p.add_argument("--nonuniformity", default="runout",
                    help="name(s) from vehicle/nonuniformity/catalogue.toml joined by '+', or 'none'")
     p.add_argument("--theta-deg", type=float, default=None, help="phase of a stiffness variation [deg]")
+    p.add_argument("--tyre-model", default="single_point", help="tyre body of the front-left tyre: "
+                   "single_point or rigid_ring")
     p.add_argument("--static", action="store_true", help="static equilibrium and eigenfrequencies only")
     args = p.parse_args(argv)
     try:
@@ -51,6 +55,7 @@ def main(argv=None):
         tyre = load_tyre(args.tyre)
         theta = None if args.theta_deg is None else math.radians(args.theta_deg)
         nonuni = None if args.nonuniformity == "none" else named_nonuniformity(args.nonuniformity, tyre, theta)
+        check_tyre_model(args.tyre_model)
     except InputError as exc:
         print(f"full_vehicle.py: error: {exc}", file=sys.stderr)
         return 2
@@ -58,9 +63,9 @@ def main(argv=None):
         static(car, args.case)
         return 0
     from nu_exudyn.rigs.full_vehicle import straight_run
-    out = straight_run(tyre.name, nonuni, args.speed_kmh, case=args.case)
+    out = straight_run(tyre.name, nonuni, args.speed_kmh, case=args.case, tyre_model=args.tyre_model)
     label = nonuni.label if nonuni is not None else "uniform tyres"
-    print(f"full vehicle ({args.case}), {label} on the front-left wheel, V = {args.speed_kmh:g} km/h "
+    print(f"full vehicle ({args.case}), {label} on the front-left wheel ({args.tyre_model}), V = {args.speed_kmh:g} km/h "
           f"(mean {out['speed_mean_kmh']:.2f} km/h under cruise control)")
     print(f"  front-left wheel-hub force: Fx amplitude {out['Fx_amp_N']:.1f} N, Fz amplitude {out['Fz_amp_N']:.1f} N")
     print(f"  chassis CoG acceleration amplitudes: x {out['ax_amp_mps2']:.4f}, y {out['ay_amp_mps2']:.4f}, "

@@ -117,7 +117,9 @@ class FixedAxleRig:
 
     @property
     def state_channels(self):
-        return self.names + tuple(k + "_t" for k in self.names) + ("u", "r")
+        # phi, Omega: the contact body's angle and spin rate (duplicates of its coordinate), kept for
+        # code that reads them by those names whatever the body
+        return self.names + tuple(k + "_t" for k in self.names) + ("phi", "Omega", "u", "r")
 
     output_units = {"Fx": "N", "Fz": "N"}
 
