@@ -47,7 +47,8 @@ class InPlaneSystem:
         self.first_order = not (self.K.any() or self.D.any()) and np.count_nonzero(self.M - np.diag(np.diag(self.M))) == 0
 
     def build(self, x0, with_contact=True, frozen_tread=False):
-        """The Exudyn system from state x0; returns (mbs, reader) with reader() -> (t, q, v, u) arrays.
+        """The Exudyn system from state x0; returns (mbs, reader) with reader() -> (t, q, v, u) arrays
+        (the reader holds the SystemContainer: keep it while ``mbs`` is used).
         For eigen-analysis: ``with_contact=False`` leaves the forces out, ``frozen_tread`` keeps them
         (their Jacobian is the contact's stiffness) with the tread state held at 0 and no ODE1 node."""
         n, forces = self.n, self.forces
@@ -67,7 +68,7 @@ class InPlaneSystem:
                                               storeInternal=True, writeToFile=False))
             mbs.Assemble()
 
-            def read():
+            def read(container=SC):
                 d = mbs.GetSensorStoredData(sensor)
                 return d[:, 0], d[:, 1:n + 1].T, d[:, n + 1:2 * n + 1].T, d[:, 2 * n + 1]
             return mbs, read
@@ -80,7 +81,7 @@ class InPlaneSystem:
             mbs.AddObject(ObjectGenericODE2(nodeNumbers=[n2], massMatrix=self.M, stiffnessMatrix=self.K,
                                             dampingMatrix=self.D, forceUserFunction=frozen if with_contact else 0))
             mbs.Assemble()
-            return mbs, None
+            return mbs, lambda container=SC: None
         n1 = mbs.AddNode(NodeGenericODE1(referenceCoordinates=[0.0], initialCoordinates=[float(x0[2 * n])],
                                          numberOfODE1Coordinates=1))
 
@@ -97,7 +98,7 @@ class InPlaneSystem:
                    for nd, v in ((n2, _COORDS), (n2, _COORDS_T), (n1, _COORDS))]
         mbs.Assemble()
 
-        def read():
+        def read(container=SC):
             q, v, u = (mbs.GetSensorStoredData(s) for s in sensors)
             return q[:, 0], q[:, 1:].T, v[:, 1:].T, u[:, 1]
         return mbs, read
