@@ -78,11 +78,13 @@ class StraightRunRig:
     state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
 
     def __init__(self, tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded",
-                 step_s: float = 1e-3, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False):
+                 step_s: float = 1e-3, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
+                 tyre_model: str = "single_point"):
         if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
             raise ValueError(f"speed_kmh must be > 0 for straight running, got {speed_kmh!r}")
         from ..vehicle.rolling_car import RollingCar
-        self.build = lambda: RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case))
+        self.build = lambda: RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case),
+                                        tyre_models={"fl": tyre_model})
         self.car, self._fresh = self.build(), True
         self.law = self.car.tyres[self.car.nonuniform_corner].law
         self.speed_kmh, self.step_s, self.settle_s, self.keep_lane = float(speed_kmh), step_s, settle_s, keep_lane
@@ -114,9 +116,11 @@ class StraightRunRig:
 
 
 def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = 1e-3,
-                 settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False) -> dict:
-    """One operating point: scalars with units in their names (see the module docstring)."""
-    rig = StraightRunRig(tyre, nonuniformity, speed_kmh, case, step_s, settle_s, n_rev, keep_lane)
+                 settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
+                 tyre_model: str = "single_point") -> dict:
+    """One operating point: scalars with units in their names (see the module docstring).
+    ``tyre_model``: the tyre body (models.tyre_body) of the non-uniform front-left tyre."""
+    rig = StraightRunRig(tyre, nonuniformity, speed_kmh, case, step_s, settle_s, n_rev, keep_lane, tyre_model)
     st = steady_point(rig)
     out = st.scalars(ORDERS)
     for stem, unit in CHANNELS.values():

@@ -19,7 +19,7 @@ Issue 15 will replace the inside (waiting for the transient) by solving for the 
 (shooting / harmonic balance); the interface — a rig in, a :class:`SteadyState` with the reached error
 out — stays.
 
-The rig protocol (duck-typed; see ``FixedAxleRig``, ``RingFixedAxleRig``, ``QuarterCarRig`` and
+The rig protocol (duck-typed; see ``FixedAxleRig``, ``QuarterCarRig`` and
 ``full_vehicle.StraightRunRig``):
 
 - ``start() -> (x0, settle_s, Omega0_radps)``

@@ -24,11 +24,11 @@ def quarter_car_resonances(params: TyreParams, tyre_models) -> list[Resonance]:
 
 def ring_resonances(params: TyreParams, Iw: float) -> list[Resonance]:
     """The rigid ring's in-plane modes on a fixed rim (Exudyn eigen-analysis)."""
-    from ..models.nonuniformity import Nonuniformity
-    from ..rigs.fixed_axle_ring import RingFixedAxleRig
-    rig = RingFixedAxleRig(params, Nonuniformity(), Iw, 10.0)
+    from ..models.contact import ContactLaw
+    from ..rigs.fixed_axle import make_rig
+    rig = make_rig(ContactLaw(params), Iw, 10.0, "rigid_ring")
     return [Resonance("fixed_axle", "rigid_ring", name, float(f), rig.law.re0_m)
-            for name, f in zip(RING_MODES, rig.ring_frequencies_fixed_rim_hz())]
+            for name, f in zip(RING_MODES, rig.body_frequencies_fixed_rim_hz())]
 
 
 def summary_of(resonances) -> dict:
