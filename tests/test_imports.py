@@ -14,9 +14,6 @@ ROOT = Path(__file__).resolve().parents[1]
 KNOWN_CYCLES = [
     # the full car's kerb preloads come from the K&C rig's calibration (the contract's one ignored import)
     ["nu_exudyn.rigs.kc", "nu_exudyn.vehicle.assembly"],
-    # make_rig picks the rig by tyre body while the ring rig reuses the fixed axle's SolverSettings:
-    # the tyre-body rework (TyreBody.attach) removes the factory from fixed_axle
-    ["nu_exudyn.rigs.fixed_axle", "nu_exudyn.rigs.fixed_axle_ring"],
 ]
 
 
