@@ -109,7 +109,10 @@ def test_interrupted_study_stops_every_worker(tmp_path, how):
     # ch5-peak --quick: 13 full-vehicle points of several seconds each
     proc = subprocess.Popen([sys.executable, "-m", "nu_exudyn.cli", "study", "ch5-peak", "--quick", "--jobs", "2",
                              "--out", str(out), "--cache-dir", str(cache)], env=env, cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            # as from a terminal: a shell that started us in the background (CI, nohup, &) set
+                            # SIGINT to ignored, which exec passes on, and Python then installs no Ctrl-C handler
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.monotonic() + 120
         while len(_group_members(proc.pid)) < 3:             # the run and two workers
