@@ -10,11 +10,6 @@ import pytest
 grimp = pytest.importorskip("grimp", reason="the dev extra (import-linter) is not installed")
 
 ROOT = Path(__file__).resolve().parents[1]
-# circles known and owned elsewhere, each with its way out; a new circle fails
-KNOWN_CYCLES = [
-    # the full car's kerb preloads come from the K&C rig's calibration (the contract's one ignored import)
-    ["nu_exudyn.rigs.kc", "nu_exudyn.vehicle.assembly"],
-]
 
 
 def test_import_contracts_hold():
@@ -59,7 +54,7 @@ def import_cycles(graph) -> list[list[str]]:
 
 def test_no_import_cycles():
     graph = grimp.build_graph("nu_exudyn")
-    assert [c for c in import_cycles(graph) if c not in KNOWN_CYCLES] == []
+    assert import_cycles(graph) == []
 
 
 def test_the_cycle_finder_finds_a_cycle():

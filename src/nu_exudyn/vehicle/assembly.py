@@ -3,7 +3,7 @@
 Frame: ISO 8855, origin at road level under the front-axle centre, x forward, y left, z up; gravity -z.
 The data's coordinates are the kerb (design) position, so the strut preloads are set such that the
 unloaded car sits there: each axle's preload comes from its K&C rig under the static sprung load
-(``rigs.kc.KCRig``), and each tyre carries its corner weight at the tabled loaded radius. The loaded
+(``vehicle.axle_fixture.AxleFixture``, the static half of the K&C rig), and each tyre carries its corner weight at the tabled loaded radius. The loaded
 car (Table A.4) then settles from that set-up: its corner loads and ride heights are results.
 
 Tyres here are point springs at the contact patches (vertical CFz of the tyre set, horizontal stand-in
@@ -45,7 +45,7 @@ class FullVehicle:
         :mod:`.rolling` are added instead). ``tyre_free_radius_m``: set the point springs' offset so
         that their force is CFz (rf0 - r), the vertical law of the rolling tyre, instead of carrying the
         design load at the design position (so the standing car settles where the rolling one would)."""
-        from ..rigs.kc import KCRig   # the K&C rig sets the strut preloads (kerb position); see the import contract
+        from .axle_fixture import AxleFixture   # the strut preloads of the kerb position
         self.vehicle = car = vehicle if vehicle is not None else load_vehicle()
         self.case = case
         m = car.mass_case(case)
@@ -58,7 +58,7 @@ class FullVehicle:
                       "rear": MultilinkAxle(b, self.chassis, car, load_damper(car.rear.springs.damper))}
         self.corners = {_corner_name(a, s): c for a, axle in self.axles.items() for s, c in axle.corners.items()}
         self.preload_N = preload if preload is not None else {
-            a: KCRig(car, axle=a, case="unloaded").axle.struts.preload_N[LEFT] for a in self.axles}
+            a: AxleFixture(car, axle=a, case="unloaded").axle.struts.preload_N[LEFT] for a in self.axles}
         for a, axle in self.axles.items():
             for s in (LEFT, RIGHT):
                 axle.struts.preload_N[s] = self.preload_N[a]

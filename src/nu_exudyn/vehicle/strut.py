@@ -5,7 +5,7 @@ Each strut is one Exudyn spring-damper along its axis whose tension is computed 
 The anti-roll term is the thesis's "stiffness multiplied with the difference in the movement of the left
 and right strut", read as documented in ``vehicle/bmw_e39.toml`` (energy k_arb (s_L - s_R)^2 / 4). The
 other strut's length is read from the system, so the coupling is not in the element Jacobian: static
-solves use system-wide numerical differentiation (see ``rigs.kc.static_settings``).
+solves use system-wide numerical differentiation (see ``vehicle.solver.static_settings``).
 A strut is measured along a line through two points that stay on its axis (McPherson: the top mount and
 the hub's strut point), so the length change is the strut travel whatever the chassis does.
 """
