@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Fixed-axle uniformity rig: one operating point, force variations printed and plotted.
 
-    python rigs/fixed_axle.py --tyre bias_ply --speed-kmh 100 --runout-mm 2.5
+    python rigs/fixed_axle.py --tyre bias_ply --speed-kmh 100 --runout-mm 2.5 --plot out/fixed_axle.png
     python rigs/fixed_axle.py --tyre bias_ply --speed-kmh 60 --cfza 30082 --theta-deg 0
     python rigs/fixed_axle.py --tyre radial_vehicle --tyre-model rigid_ring --nonuniformity peak
     python rigs/fixed_axle.py --tyre radial_vehicle --profile my_rfv.csv --target-fz-amp 180
@@ -15,6 +15,8 @@ from pathlib import Path
 
 import nu_exudyn as nu
 from nu_exudyn import scriptargs
+from nu_exudyn.api import MACHINE_NAMES
+from nu_exudyn.output import check_can_create_dir
 
 
 def number(name, allow_zero=False):
@@ -35,11 +37,13 @@ def number(name, allow_zero=False):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tyre", default="bias_ply", help="tyre set name (vehicle/tyres/) or .toml path")
-    p.add_argument("--speed-kmh", type=scriptargs.speed_kmh, default=100.0)
+    p.add_argument("--speed-kmh", type=scriptargs.speed_kmh, default=100.0,
+                   help="forward speed [km/h] (default: %(default)s)")
     p.add_argument("--runout-mm", type=scriptargs.runout_mm, default=2.5, help="first-harmonic radial runout")
     p.add_argument("--cfza", type=scriptargs.stiffness_variation_N_per_m, default=0.0, help="radial-stiffness variation CFza [N/m]")
     p.add_argument("--theta-deg", type=scriptargs.angle_deg, default=0.0, help="phase of the stiffness variation to the runout [deg]")
-    p.add_argument("--tyre-model", default="single_point", help="single_point | rigid_ring")
+    p.add_argument("--tyre-model", default="single_point", choices=nu.TYRE_MODELS,
+                   help="tyre body (default: %(default)s)")
     p.add_argument("--nonuniformity", default=None,
                    help="a name from vehicle/nonuniformity/catalogue.toml, or several joined by '+' "
                         "(replaces --runout-mm/--cfza)")
@@ -47,25 +51,30 @@ def main(argv=None):
                    help="measured radial force profile CSV (angle_deg,Fz_N), turned into runout (section 5.3)")
     p.add_argument("--target-fz-amp", type=scriptargs.force_amplitude_N, default=None,
                    help="scale --profile to this fixed-axle Fz amplitude [N]")
-    p.add_argument("--plot", type=Path, default=Path("fixed_axle.png"), help="where to save the plot")
+    p.add_argument("--plot", type=Path, default=None, metavar="PATH",
+                   help="save a plot of the steady-state revolutions here (default: no plot)")
     args = p.parse_args(argv)
     try:
         tyre = nu.load_tyre(args.tyre)
         nu.check_tyre_model(args.tyre_model)
         nonuni = _nonuniformity(args, tyre)
+        if args.plot is not None:
+            # before simulating: a bad plot path must not cost the run
+            check_can_create_dir(args.plot.absolute().parent, "--plot")
     except nu.InputError as exc:
         print(f"fixed_axle.py: error: {exc}", file=sys.stderr)
         return 2
-    law = nu.ContactLaw(tyre, nonuni)
-    V = args.speed_kmh / 3.6
-    out = nu.steady_rolling(law, tyre.Iw_nonuniformity_kgm2, V, tyre_model=args.tyre_model)
+    run = nu.fixed_axle(tyre, args.speed_kmh, nonuni, args.tyre_model)
+    out = run.scalars
     print(f"tyre {tyre.name} ({args.tyre_model}), V = {args.speed_kmh:g} km/h, {nonuni.label or 'uniform'}")
     for k in ("Fx", "Fz"):
-        harm = ", ".join(f"h{n} {out[f'{k}_h{n}_N']:.2f} N" for n in (1, 2, 3, 4))
-        print(f"  {k}: peak-to-peak {out[f'{k}_pp_N']:.2f} N ({harm})")
+        harm = ", ".join(f"H{n} {out[f'{k}_h{n}_N']:.2f} N" for n in (1, 2, 3, 4))
+        print(f"  {k}: peak-to-peak ({MACHINE_NAMES[k]}) {out[f'{k}_pp_N']:.2f} N ({harm})")
     print(f"  mean Fz {out['Fz_mean_N']:.1f} N, periodicity error {out['periodicity_error']:.1e}")
-    _plot(law, tyre, V, args.tyre_model, args.plot)
-    print(f"  plot: {args.plot}")
+    if args.plot is not None:
+        args.plot.parent.mkdir(parents=True, exist_ok=True)
+        run.figure().savefig(args.plot, dpi=110)
+        print(f"  plot: {args.plot}")
     return 0
 
 
@@ -80,26 +89,6 @@ def _nonuniformity(args, tyre):
     if args.cfza:
         nonuni = nonuni + nu.Nonuniformity.stiffness_variation(args.cfza, math.radians(args.theta_deg))
     return nonuni
-
-
-def _plot(law, tyre, V, tyre_model, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-    rig = nu.make_rig(law, tyre.Iw_nonuniformity_kgm2, V, tyre_model)
-    x0, settle, Omega0 = rig.start()
-    T = 2 * math.pi / Omega0
-    res = rig.run(3 * T, x0, T)
-    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 5))
-    for ax, k in zip(axes, ("Fx", "Fz")):
-        ax.plot(np.degrees(res["phi"]), res[k])
-        ax.set_ylabel(f"{k} on the rim [{res.units[k]}]")
-    axes[-1].set_xlabel("tyre rotation angle phi [deg] (3 revolutions from the start)")
-    fig.suptitle(f"Fixed axle, {tyre.name}, V = {V * 3.6:g} km/h, {law.nonuniformity.label}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 if __name__ == "__main__":

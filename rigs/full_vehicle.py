@@ -63,7 +63,7 @@ def main(argv=None):
         static(car, args.case)
         return 0
     from nu_exudyn.rigs.full_vehicle import straight_run
-    out = straight_run(tyre.name, nonuni, args.speed_kmh, case=args.case, tyre_model=args.tyre_model)
+    out = straight_run(tyre, nonuni, args.speed_kmh, case=args.case, tyre_model=args.tyre_model)
     label = nonuni.label if nonuni is not None else "uniform tyres"
     print(f"full vehicle ({args.case}), {label} on the front-left wheel ({args.tyre_model}), V = {args.speed_kmh:g} km/h "
           f"(mean {out['speed_mean_kmh']:.2f} km/h under cruise control)")

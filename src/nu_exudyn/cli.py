@@ -163,6 +163,13 @@ COMMANDS = [
 ]
 
 
+def _file_backend():
+    """The CLI only writes figures to files: the non-interactive backend, chosen here and nowhere in
+    the package (a notebook importing nu_exudyn keeps its own)."""
+    import matplotlib
+    matplotlib.use("Agg")
+
+
 def build_parser():
     p = _Parser(prog="nu-report", description="Tyre non-uniformity studies on Exudyn: reproduce the thesis, "
                 "write the report.", epilog="exit codes: 0 ok, 1 a study failed or the run was interrupted, "
@@ -177,10 +184,14 @@ def build_parser():
 
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
+    _file_backend()
     from .pipeline.signals import Terminated, sigterm_raises
     from .paths import using_data_dir
     run = next(c.run for c in COMMANDS if c.name == args.command)
     try:
+        if getattr(args, "out", None) is not None:
+            from .output import check_can_create_dir
+            check_can_create_dir(args.out)
         with sigterm_raises(), using_data_dir(getattr(args, "data_dir", None)):
             return run(args)
     except InputError as exc:

@@ -30,3 +30,19 @@ def atomic_dir(final: Path):
 
 def write_json(path: Path, data: dict):
     Path(path).write_text(json.dumps(data, indent=2, default=str) + "\n")
+
+
+def check_can_create_dir(path, option: str = "--out"):
+    """Raise InputError (one line) if folder ``path`` cannot be created or written, BEFORE any work:
+    a run must not simulate for minutes and then fail on its output folder. Creates nothing."""
+    import os
+    from .errors import InputError
+    target = Path(path).absolute()
+    existing = target
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        what = "is" if existing == target else "is inside"
+        raise InputError(option, str(path), f"cannot create the output folder: it {what} {existing}, which is not a folder")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise InputError(option, str(path), f"cannot create the output folder: {existing} is not writable")

@@ -13,14 +13,11 @@ from pathlib import Path
 import tempfile
 
 import jinja2
-import matplotlib
+import matplotlib.pyplot as plt  # the backend is the CLI's choice (cli.main), not this module's
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from ..paths import templates_dir  # noqa: E402
-from .diagnosis import CHANNELS, Diagnosis  # noqa: E402
+from ..paths import templates_dir
+from .diagnosis import CHANNELS, Diagnosis
 
 TEMPLATE = "diagnosis.html.j2"
 MEASURED = dict(marker="o", ms=6, lw=0, color="k", zorder=3)

@@ -114,7 +114,10 @@ def tyre_files(name_or_path="bias_ply") -> tuple:
 
 
 def load_tyre(name_or_path="bias_ply") -> TyreParams:
-    """Load a tyre set by name (``vehicle/tyres/NAME.toml``) or by path (a ``.toml`` or a ``.tir``)."""
+    """Load a tyre set by name (``vehicle/tyres/NAME.toml``) or by path (a ``.toml`` or a ``.tir``); a
+    loaded TyreParams is returned as it is (callers pass the tyre through, never its name to reload)."""
+    if isinstance(name_or_path, TyreParams):
+        return name_or_path
     path = resolve_tyre_path(name_or_path)
     if path.suffix == ".tir":
         values = tyre_values_from_tir(path, need_inertia=True)

@@ -1,9 +1,7 @@
-"""What every figure module shares: the non-interactive backend, the line styles of nonlinear and
-linearised results, the failed-points note, and saving."""
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+"""What every figure module shares: the line styles of nonlinear and linearised results, the
+failed-points note, and saving. No backend is chosen here: importing the package must not switch a
+notebook's backend; the CLI (report writing) picks the non-interactive one."""
+import matplotlib.pyplot as plt
 
 NONLINEAR = dict(marker="o", ms=3, lw=0, color="C0", label="nonlinear (Exudyn rig)")
 LINEAR = dict(ls="--", lw=1.5, color="C3", label="linearised (thesis eq.)")

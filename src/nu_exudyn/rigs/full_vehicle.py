@@ -77,7 +77,7 @@ class StraightRunRig:
     output_units = {stem: unit for stem, unit in CHANNELS.values()}
     state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
 
-    def __init__(self, tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded",
+    def __init__(self, tyre, nonuniformity, speed_kmh: float, case: str = "unloaded",
                  step_s: float = 1e-3, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
                  tyre_model: str = "single_point"):
         if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
@@ -115,7 +115,7 @@ class StraightRunRig:
         return states["fl_Fz_N"]
 
 
-def straight_run(tyre: str, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = 1e-3,
+def straight_run(tyre, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = 1e-3,
                  settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
                  tyre_model: str = "single_point") -> dict:
     """One operating point: scalars with units in their names (see the module docstring).

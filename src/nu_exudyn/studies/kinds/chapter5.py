@@ -44,7 +44,7 @@ def chapter5_point(tyre, point):
 def full_vehicle_point(tyre, tyre_model, nonuni, speed_kmh):
     """Straight running of the full car; a run that does not settle is a failed point."""
     from ...rigs.full_vehicle import straight_run
-    out = straight_run(tyre.name, nonuni, speed_kmh, tyre_model=tyre_model)
+    out = straight_run(tyre, nonuni, speed_kmh, tyre_model=tyre_model)
     if out["periodicity_error"] > 0.5:
         # at walking speed the staggered longitudinal tyre loop is barely damped (|V|/sigma ~ 4/s)
         # and the run does not settle: its amplitudes are not a steady state
