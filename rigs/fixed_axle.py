@@ -15,7 +15,7 @@ from pathlib import Path
 
 import nu_exudyn as nu
 from nu_exudyn import scriptargs
-from nu_exudyn.api import MACHINE_NAMES
+from nu_exudyn.report.columns import MACHINE_NAMES
 from nu_exudyn.output import check_can_create_dir
 
 

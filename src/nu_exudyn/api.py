@@ -20,9 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .errors import InputError
-
-#: the uniformity machine's names of the rim-force variations on a fixed axle
-MACHINE_NAMES = {"Fz": "RFV", "Fx": "TFV", "Fy": "LFV"}
+from .report.columns import MACHINE_NAMES
 
 
 @dataclass
@@ -95,12 +93,13 @@ class FixedAxleResult:
     steady: object = field(repr=False)
 
     def revolutions(self) -> pd.DataFrame:
-        """The analysed steady-state revolutions: angle from the window's start [deg] and rim forces [N]."""
+        """The analysed steady-state revolutions: angle from the window's start [deg], the tyre rotation
+        angle phi in [0, 360) as a uniformity machine records it [deg], and the rim forces [N]."""
         res = self.steady.result
         phi = np.asarray(res["phi"], float)
         start, end = self.steady.window_rad
         keep = (phi >= start) & (phi <= end)
-        out = {"angle_deg": np.degrees(phi[keep] - start)}
+        out = {"angle_deg": np.degrees(phi[keep] - start), "phi_deg": np.degrees(phi[keep]) % 360.0}
         for k in ("Fx", "Fz"):
             out[f"{k}_{res.units[k]}"] = np.asarray(res[k], float)[keep]
         return pd.DataFrame(out)

@@ -5,8 +5,13 @@ import numpy as np
 import pandas as pd
 from pandas.api.types import is_bool_dtype, is_numeric_dtype
 
-UNITS = [("_N_per_m", "N/m"), ("_kgm2", "kg m²"), ("_kmh", "km/h"), ("_mps", "m/s"), ("_hz", "Hz"),
-         ("_rad", "rad"), ("_mm", "mm"), ("_m", "m"), ("_s", "s"), ("_N", "N")]
+UNITS = [("_N_per_m", "N/m"), ("_kgm2", "kg m²"), ("_kmh", "km/h"), ("_mps2", "m/s²"), ("_mps", "m/s"),
+         ("_radps", "rad/s"), ("_hz", "Hz"), ("_rad", "rad"), ("_deg", "deg"), ("_mm", "mm"), ("_m", "m"),
+         ("_s", "s"), ("_N", "N")]
+#: column-name words spelled out in labels; H1..H4 and RFV/TFV/LFV as uniformity machines print them
+WORDS = {"amp": "amplitude", "pp": "peak-to-peak", "rel": "relative"}
+MACHINE_NAMES = {"Fz": "RFV", "Fx": "TFV", "Fy": "LFV"}   # the rim-force variations (fixed axle)
+HARMONIC_WORD = re.compile(r"^h(\d+)$")
 AXES = ("speed_kmh", "freq_hz", "speed_mps")       # in order of preference for the x-axis
 META = {"tyre", "status", "error", "periodic", "periodicity_error", "simulated_s", "steps"}
 HIGHER_HARMONIC = re.compile(r"_h([2-9]|\d\d)_")
@@ -20,12 +25,26 @@ def unit_of(col: str) -> str:
 
 
 def label_of(col: str) -> str:
+    """A table/axis label from a column name: words spelled out, the unit in brackets, e.g.
+    ``az_amp_mps2`` -> "az amplitude [m/s²]", ``Fz_pp_N`` -> "Fz peak-to-peak (RFV) [N]",
+    ``Fz_h1_N`` -> "Fz H1 [N]"."""
     unit = unit_of(col)
     for suffix, u in UNITS:
         if u == unit and col.endswith(suffix):
             col = col[: -len(suffix)]
             break
-    return f"{col} [{unit}]" if unit else col
+    words = col.split("_")
+    out = []
+    for i, w in enumerate(words):
+        h = HARMONIC_WORD.match(w)
+        if h:
+            out.append(f"H{h.group(1)}")
+        elif w == "pp" and i == 1 and words[0] in MACHINE_NAMES:
+            out.append(f"peak-to-peak ({MACHINE_NAMES[words[0]]})")
+        else:
+            out.append(WORDS.get(w, w))
+    name = " ".join(out)
+    return f"{name} [{unit}]" if unit else name
 
 
 def axes(df) -> tuple[str | None, list]:

@@ -19,11 +19,11 @@ def fixed_axle_sweep(df, study, summary):
     if "eq429_min_speed_kmh" in summary:
         ax1.axvline(summary["eq429_min_speed_kmh"], color="grey", lw=0.8, ls=":",
                     label=f"eq. 4.29 minimum, {summary['eq429_min_speed_kmh']:.1f} km/h")
-    ax1.set_ylabel("Fx peak-to-peak [N]")
+    ax1.set_ylabel("Fx peak-to-peak (TFV) [N]")
     ax1.legend(fontsize=8)
     ax2.plot(ok["speed_kmh"], ok["Fz_pp_N"], **{**NONLINEAR, "label": "Fz peak-to-peak, nonlinear (Exudyn)"})
     ax2.plot(df["speed_kmh"], df["Fz_pp_linear_N"], **{**LINEAR, "label": "2(CFz rc + CFza rho0), eq. 4.14"})
-    ax2.set_ylabel("Fz peak-to-peak [N]")
+    ax2.set_ylabel("Fz peak-to-peak (RFV) [N]")
     ax2.set_xlabel("forward speed V [km/h]")
     ax2.set_ylim(0, 1.2 * max(df["Fz_pp_linear_N"].max(), ok["Fz_pp_N"].max() if len(ok) else 1))
     ax2.legend(fontsize=8)
