@@ -199,3 +199,23 @@ def test_example_runs(tmp_path, example):
     assert time.time() - t0 < 60
     assert list(cwd.iterdir()) == []                  # writes only where it was told
     assert any(out.iterdir())
+
+
+
+UNIT_WORDS = ("speed", "freq", "radius", "angle", "theta", "phase", "stiffness", "mass")
+UNIT_SUFFIXES = ("_mps", "_kmh", "_hz", "_m", "_rad", "_deg", "_N_per_m", "_kgm2", "_kg")
+
+
+def test_every_physical_argument_of_the_front_door_names_its_unit():
+    """One convention at the public surface (issue 18): a quantity's unit is in its name, whatever the unit."""
+    import inspect
+    import nu_exudyn as nu
+    missing = []
+    for name in nu.__all__:
+        obj = getattr(nu, name)
+        try:
+            params = inspect.signature(obj).parameters if callable(obj) else {}
+        except (TypeError, ValueError):
+            continue
+        missing += [f"{name}({p})" for p in params if any(w in p for w in UNIT_WORDS) and not p.endswith(UNIT_SUFFIXES)]
+    assert missing == []
