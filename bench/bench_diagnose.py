@@ -21,7 +21,7 @@ import numpy as np
 
 from nu_exudyn import ContactLaw, Nonuniformity, load_tyre
 from nu_exudyn.diagnose.cli import main
-from nu_exudyn.diagnose.confirm import absolute_revolutions
+from nu_exudyn.analysis.periodic import absolute_revolutions
 from nu_exudyn.rigs.fixed_axle import FixedAxleRig
 
 SPEEDS_KMH = (10, 30, 50, 70, 90, 110, 130, 150)

@@ -19,21 +19,6 @@ from nu_exudyn.report.columns import MACHINE_NAMES
 from nu_exudyn.output import check_can_create_dir
 
 
-def number(name, allow_zero=False):
-    """argparse type: a finite number > 0 (or >= 0 with allow_zero), errors naming the option."""
-    bound = ">= 0" if allow_zero else "> 0"
-
-    def parse(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{name}: expected a number, got {text!r}") from None
-        if not math.isfinite(v) or v < 0 or (v == 0 and not allow_zero):
-            raise argparse.ArgumentTypeError(f"{name}: must be a finite number {bound}, got {text!r}")
-        return v
-    return parse
-
-
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--tyre", default="bias_ply", help="tyre set name (vehicle/tyres/) or .toml path")

@@ -4,7 +4,6 @@ options and plot, unit-bearing labels, the tyre passed through to the full car, 
 Scripts run as subprocesses with an absolute PYTHONPATH to this checkout's src; each check would fail on
 the code before the change (named in the comment)."""
 import os
-from pathlib import Path
 import subprocess
 import sys
 import time

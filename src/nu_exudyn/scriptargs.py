@@ -35,17 +35,6 @@ def bounded(lo, hi, *, lo_open=False, unit=""):
     return parse
 
 
-def positive_number(text) -> float:
-    """A finite number > 0 (amplitudes and other values without a narrower band)."""
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not math.isfinite(v) or v <= 0:
-        raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text!r}")
-    return v
-
-
 speed_kmh = bounded(0.0, BANDS["kmh"][1], lo_open=True, unit="km/h")
 angle_deg = bounded(-BANDS["deg"][1], BANDS["deg"][1], unit="deg")
 runout_mm = bounded(0.0, 20.0, unit="mm")

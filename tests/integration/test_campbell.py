@@ -8,7 +8,8 @@ import pytest
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.rigs.quarter_car import QuarterCarRig
 from nu_exudyn.studies import get_study, run_study
-from nu_exudyn.studies.campbell import crossings, order_frequency_hz
+from nu_exudyn.analysis.wheel_orders import order_frequency_hz
+from nu_exudyn.studies.campbell import crossings
 
 
 @pytest.fixture(scope="module")

@@ -9,7 +9,7 @@ import pytest
 
 from nu_exudyn.analysis.wheel_orders import Resonance, crossing_speed_kmh, find, order_frequency_hz, resonance_scalars
 from nu_exudyn.cli import main
-from nu_exudyn.pipeline.cache import ResultCache, cache_key
+from nu_exudyn.pipeline.cache import cache_key
 from nu_exudyn.report.structure import TITLES, part_of
 from nu_exudyn.studies import STUDIES
 from nu_exudyn.studies.kinds import KINDS, kind_of
@@ -159,7 +159,8 @@ def test_resonance_records_round_trip_and_give_a_derived_scalar_view():
 
 
 def test_resonances_answer_the_thesis_reference_rows():
-    from nu_exudyn.report.reference import comparisons_for, load_reference
+    from nu_exudyn.report.reference import comparisons_for
+    from nu_exudyn.studies.thesis_reference import load_reference
     rs = [Resonance("quarter_car", tm, mode, f, 0.3) for tm in ("single_point", "rigid_ring")
           for mode, f in (("bounce", 1.25), ("wheel hop", 11.0))]
     comps = comparisons_for(STUDIES["ch5-runout"], {"resonances": [r.as_dict() for r in rs]}, load_reference())

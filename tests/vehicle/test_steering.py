@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nu_exudyn.params.vehicle import load_vehicle
-from nu_exudyn.rigs.kc import static_settings
+from nu_exudyn.vehicle.solver import static_settings
 from nu_exudyn.vehicle.build import Builder
 from nu_exudyn.vehicle.steering import build_rack, PINION_INERTIA_KGM2
 

@@ -6,7 +6,6 @@ with revolutions aligned to multiples of 2 pi of phi.
 """
 import numpy as np
 
-from ..analysis.periodic import absolute_revolutions  # noqa: F401  (benches cut records with it)
 from ..models.contact import ContactLaw
 from ..rigs import fixed_axle as fa
 from ..rigs.steady import steady_point, with_rule

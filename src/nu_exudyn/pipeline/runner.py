@@ -86,7 +86,8 @@ def simulate(study, quick: bool = False, jobs=None, tyre=None, progress=None, in
 
 def write_study(out: Path, run: StudyRun) -> Path:
     """OUT/NAME/{data.csv, figure.png, summary.json}, atomically."""
-    from ..report.figures import save, study_figure
+    from ..report.figures import study_figure
+    from ..report.plotting import save
     final = Path(out) / run.study.name
     with atomic_dir(final) as tmp:
         run.df.to_csv(tmp / "data.csv", index=False)

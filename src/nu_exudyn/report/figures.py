@@ -7,7 +7,7 @@ from ..studies.kinds import kind_of
 from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
 from .figures_models import FIGURES as MODEL_FIGURES
 from .figures_vehicle import FIGURES as VEHICLE_FIGURES
-from .plotting import LINEAR, NONLINEAR, failed_note as _failed_note, ok_rows as _ok, plt, save  # noqa: F401 - save: callers import it here
+from .plotting import LINEAR, NONLINEAR, failed_note as _failed_note, ok_rows as _ok, plt
 
 
 def fixed_axle_sweep(df, study, summary):

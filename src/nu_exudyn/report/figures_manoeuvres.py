@@ -132,7 +132,7 @@ def _steady_points(curves):
 
 
 def _thesis_marks(axes, study, summary):
-    from .reference import load_reference
+    from ..studies.thesis_reference import load_reference
     ref = {r["id"]: float(r["value"]) for r in load_reference()}
     if study.name == "iso4138-steady-circular" and "sec34_steady_ay_max" in ref:
         for ax in axes:

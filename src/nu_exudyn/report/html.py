@@ -12,9 +12,10 @@ from ..paths import templates_dir
 from .captions import agreement, caption, redoes
 from .columns import axes, label_of, linear_pairs, result_columns, sample_rows, unit_of
 from .crossfig import comparison_figures
-from .figures import save
+from .plotting import save
 from .numbers import changed, reported_numbers
-from .reference import comparisons_for, load_reference
+from ..studies.thesis_reference import load_reference
+from .reference import comparisons_for
 from .structure import ordered_parts
 
 MODEL_PARTS = ("fixed-axle", "quarter-car", "full-vehicle", "kc")

@@ -10,7 +10,6 @@ import math
 import re
 
 from ..analysis.wheel_orders import Resonance
-from ..studies.thesis_reference import load_reference  # noqa: F401 - the report's callers import it here
 
 REL_TOL = 0.05            # a plainly stated number
 REL_TOL_APPROX = 0.10     # "around", "approximately", "about"

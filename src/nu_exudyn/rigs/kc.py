@@ -20,8 +20,7 @@ import math
 
 import numpy as np
 
-from ..vehicle.axle_fixture import AXLES, G, AxleFixture  # noqa: F401 - AXLES, G: callers import them here
-from ..vehicle.solver import static_settings  # noqa: F401 - moved below the rigs; callers import it here too
+from ..vehicle.axle_fixture import AXLES, AxleFixture  # noqa: F401 - AXLES: rigs/kc_rig.py imports it here
 from ..vehicle.strut import LEFT, RIGHT
 
 TESTS = ("bounce", "roll", "lateral", "longitudinal", "turning")

@@ -11,7 +11,7 @@ tyre body.
 """
 import pandas as pd
 
-from ..analysis.wheel_orders import ORDERS, Resonance, crossing_speed_kmh, order_frequency_hz  # noqa: F401 - re-exported
+from ..analysis.wheel_orders import ORDERS, Resonance, crossing_speed_kmh
 from ..models.contact import ContactLaw
 from ..models.nonuniformity import Nonuniformity
 from ..params.tyre import TyreParams
