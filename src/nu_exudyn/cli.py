@@ -144,6 +144,16 @@ def cmd_diagnose(args) -> int:
     return run(args)
 
 
+def _batch_args(p):
+    from .production.batch_cli import configure
+    configure(p)
+
+
+def cmd_batch(args) -> int:
+    from .production.batch_cli import run
+    return run(args)
+
+
 @dataclass(frozen=True)
 class Command:
     name: str
@@ -160,6 +170,8 @@ COMMANDS = [
             _report_options, cmd_nightly),
     Command("diagnose", "measured uniformity data in: what the simulation gets wrong, the cause, the gain",
             _diagnose_args, cmd_diagnose),
+    Command("batch", "end-of-line records in: predicted vibration at 80-120 km/h, factory and customer verdicts, "
+            "match mounting", _batch_args, cmd_batch),
 ]
 
 

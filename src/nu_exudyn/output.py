@@ -2,6 +2,7 @@
 from contextlib import contextmanager
 from pathlib import Path
 import json
+import os
 import shutil
 import tempfile
 
@@ -46,3 +47,45 @@ def check_can_create_dir(path, option: str = "--out"):
         raise InputError(option, str(path), f"cannot create the output folder: it {what} {existing}, which is not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise InputError(option, str(path), f"cannot create the output folder: {existing} is not writable")
+
+
+def _file_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+def _replace_atomically(folder: Path, contents: dict):
+    tmps = {}
+    mode = _file_mode()    # mkstemp makes 0600 files; outputs should be readable like any other
+    try:
+        for name, text in contents.items():
+            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=folder)
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(text)
+            os.chmod(tmp, mode)
+            tmps[name] = tmp
+        for name, tmp in tmps.items():
+            os.replace(tmp, folder / name)
+    except BaseException:
+        for tmp in tmps.values():
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+        raise
+
+
+def write_files(out: Path, contents: dict) -> dict:
+    """OUT/<name> for every rendered file, all or none: a folder this call made is removed again if
+    nothing could be written into it. Every text is rendered before the call, so bad input or a failed
+    computation never reaches the disk; each file goes to a temporary file beside its target and is
+    renamed over it (a whole-folder swap would wipe what else lives in OUT)."""
+    out = Path(out)
+    created = not out.exists()
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        _replace_atomically(out, contents)
+    except BaseException:
+        if created and not any(out.iterdir()):
+            out.rmdir()
+        raise
+    return {name: out / name for name in contents}

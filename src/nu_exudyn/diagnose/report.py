@@ -8,14 +8,13 @@ like ``output.atomic_dir`` would wipe whatever else lives in ``--out``, e.g. the
 import base64
 import io
 import json
-import os
 from pathlib import Path
-import tempfile
 
 import jinja2
 import matplotlib.pyplot as plt  # the backend is the CLI's choice (cli.main), not this module's
 import numpy as np
 
+from ..output import write_files as _write_folder
 from ..paths import templates_dir
 from .diagnosis import CHANNELS, Diagnosis
 
@@ -160,45 +159,6 @@ def section_context(d: Diagnosis) -> dict:
 def render_html(d: Diagnosis) -> str:
     """The stand-alone page diagnosis.html."""
     return environment().get_template(TEMPLATE).render(**section_context(d))
-
-
-def _file_mode() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
-
-
-def _replace_atomically(folder: Path, contents: dict):
-    tmps = {}
-    mode = _file_mode()    # mkstemp makes 0600 files; outputs should be readable like any other
-    try:
-        for name, text in contents.items():
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=folder)
-            with os.fdopen(fd, "w", encoding="utf-8") as fh:
-                fh.write(text)
-            os.chmod(tmp, mode)
-            tmps[name] = tmp
-        for name, tmp in tmps.items():
-            os.replace(tmp, folder / name)
-    except BaseException:
-        for tmp in tmps.values():
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-        raise
-
-
-def _write_folder(out: Path, contents: dict) -> dict:
-    """OUT/<name> for every rendered file, all or none: a folder this call made is removed again if
-    nothing could be written into it."""
-    created = not out.exists()
-    out.mkdir(parents=True, exist_ok=True)
-    try:
-        _replace_atomically(out, contents)
-    except BaseException:
-        if created and not any(out.iterdir()):
-            out.rmdir()
-        raise
-    return {name: out / name for name in contents}
 
 
 def write_outputs(d: Diagnosis, out: Path) -> dict:

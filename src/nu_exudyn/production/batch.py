@@ -129,7 +129,7 @@ def run_batch(eol: EOLFile, tyre, rfv_limit_N=None, limits=None, case: str = CAS
             rows[f"{key}_h{k}_max_{unit}"] = amp[:, :, j].max(axis=1)
     for metric, (v, at) in values.items():
         rows[metric] = v
-        rows[f"{metric}_at_kmh"] = np.asarray(speeds_kmh)[at]
+        rows[f"{metric}_at_speed_kmh"] = np.asarray(speeds_kmh)[at]
     rows["customer_severity"] = sev
     rows["customer"] = np.where(fine, "fine", "would_shake")
     rows["cell"] = [cell_of(f, c) for f, c in zip(factory_pass, fine)]
