@@ -142,6 +142,7 @@ def match_mount(batch, rim: Rim, limits, speeds_kmh, case) -> dict:
     rule = rule_angle(batch.rfv[:, orders.index(1)], R[:, orders.index(1)]) if 1 in orders else None
     best, sev_opt, coarse = optimum(A, Y, orders, limits, None if rule is None else rule[:, None])
     out = {"mount_opt_deg": np.degrees(best), "severity_opt": sev_opt, "severity_random_mean": coarse.mean(axis=1),
+           "shake_probability_random": (coarse > 1.0).mean(axis=1),
            "severity_zero_deg": severity_at(A, Y, np.zeros((n, 1)), orders, limits)[:, 0]}
     headline = next(iter(limits))
     grid = np.radians(np.arange(0.0, 360.0, COARSE_DEG))

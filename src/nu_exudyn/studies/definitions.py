@@ -152,6 +152,11 @@ STUDIES = {s.name: s for s in [
           title="Variant runs: what changes a number that differs from the thesis (cheap models)",
           kind="thesis_variants", tyre="radial_vehicle",
           nonuniformity_names=("runout", "stiffness", "harmonic", "re_variation")),
+    Study(name="production-batch",
+          figure="beyond the thesis: its first research question (ch. 1, 6 km/h at the factory, 80-120 km/h at the "
+                 "customer) and section 5.5 (combining non-uniformities to scrap fewer tyres)",
+          title="A SYNTHETIC end-of-line batch through the car twin: factory against customer verdicts, match mounting",
+          kind="production-batch", tyre="radial_vehicle"),
 ]}
 
 STUDIES.update({name: Study(name=name, figure=figure, title=title, kind="manoeuvre", tyre="radial_vehicle")
