@@ -120,6 +120,7 @@ def run_batch(eol: EOLFile, tyre, rfv_limit_N=None, limits=None, case: str = CAS
             "factory": np.where(factory_pass, "pass", "scrap")}
     for j, k in enumerate(orders):
         rows[f"H{k}_cfza_N_per_m"] = np.abs(cfza[:, j])
+        rows[f"H{k}_cfza_phase_rad"] = np.angle(cfza[:, j])
         rows[f"H{k}_stiffness_share_N"] = np.abs(stiff_N[:, j])
     stems = list(OUTPUTS)
     for key, stem in _HUB.items():
