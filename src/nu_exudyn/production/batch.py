@@ -208,15 +208,17 @@ def twin_check(batch: Batch, rr, cfza, n: int, case: str) -> dict:
             continue
         dev = []
         for stem in ("Fz", "Fx"):
+            # against the output's largest order: a 1 N order differing by 50 % is not the twin failing
+            top = float(np.abs(batch.Y[i, si, :, stems.index(stem)]).max())
             for j, k in enumerate(orders):
                 twin = float(abs(batch.Y[i, si, j, stems.index(stem)]))
                 car = float(nl.get(f"{stem}_h{k}_N", math.nan))
                 row[f"{stem}_h{k}_twin_N"], row[f"{stem}_h{k}_nonlinear_N"] = twin, car
-                if twin > 1.0:              # orders below 1 N say nothing about the twin
-                    dev.append(abs(twin - car) / twin)
+                dev.append(abs(twin - car) / top)
         rows.append({**row, "status": "ok", "max_rel_dev": max(dev) if dev else 0.0})
     ok = [r for r in rows if r["status"] == "ok"]
     return {"status": "ok" if ok else "failed", "speed_kmh": CHECK_SPEED_KMH, "tyres": rows,
             "max_rel_dev": max((r["max_rel_dev"] for r in ok), default=None),
-            "what": "hub Fz and Fx per order (above 1 N) of the nonlinear car against the twin, the worst tyres",
+            "what": "hub Fz and Fx per order of the nonlinear car against the twin, the worst tyres; max_rel_dev: "
+                    "|twin - nonlinear| over the twin's largest order of that output",
             "wall_s": round(time.time() - t0, 1)}
