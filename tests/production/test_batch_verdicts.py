@@ -107,6 +107,8 @@ def test_cli_writes_three_files_and_refuses_bad_input_whole(tmp_path, capsys):
     assert main(["batch", str(nophase), "--tyre", "radial_vehicle", "--rfv-limit-N", "100", "--out", str(bad_out)]) == 2
     assert main(["batch", str(good), "--tyre", "radial_vehicle", "--rfv-limit-N", "100",
                  "--customer-limit", "hub_Fz_pp_kN=3", "--out", str(bad_out)]) == 2
+    assert main(["batch", str(good), "--tyre", "radial_vehicle", "--rfv-limit-N", "100",
+                 "--rim", str(tmp_path / "no_rim.csv"), "--out", str(bad_out)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 3 and "H2RR_phase_deg" in err[1] and "hub_Fz_pp_kN" in err[2], err
+    assert len(err) == 4 and "H2RR_phase_deg" in err[1] and "hub_Fz_pp_kN" in err[2] and "no_rim" in err[3], err
     assert not bad_out.exists()
