@@ -155,7 +155,9 @@ def run_batch(eol: EOLFile, tyre, rfv_limit_N=None, limits=None, case: str = CAS
         from .mounting import match_mount
         match_mount(batch, rim, limits, speeds_kmh, case)
     if nonlinear:
-        summary["nonlinear_check"] = twin_check(batch, rr, cfza, int(nonlinear), case)
+        check = summary["nonlinear_check"] = twin_check(batch, rr, cfza, int(nonlinear), case)
+        dev = {r["tyre_id"]: r.get("max_rel_dev", math.nan) for r in check.get("tyres", [])}
+        tyres["twin_check_max_rel_dev"] = [dev.get(t, math.nan) for t in tyres["tyre_id"]]
     else:
         summary["nonlinear_check"] = {"status": "not run", "reason": "off by default (about a minute a tyre); "
                                       "--nonlinear N runs the nonlinear car for the N worst tyres"}

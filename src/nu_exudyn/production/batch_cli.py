@@ -81,5 +81,11 @@ def run(args) -> int:
         line += f"; match mounting: median gain {100 * m['median_gain_vs_random']:.0f} % over random"
         if "median_gain_vs_rule" in m:
             line += f", {100 * m['median_gain_vs_rule']:.1f} % over the marking rule"
+    check = s["nonlinear_check"]
+    if check["status"] == "ok":
+        line += (f"; nonlinear car at {check['speed_kmh']:g} km/h for {len(check['tyres'])} tyres: the twin within "
+                 f"{100 * check['max_rel_dev']:.1f} % of the largest order")
+    elif args.nonlinear:
+        line += f"; nonlinear check {check['status']}"
     print(f"{line}; {s['wall_s']:.1f} s -> {paths['batch_tyres.csv'].parent}")
     return EXIT_OK

@@ -110,6 +110,12 @@ def production_caption(ok, summary) -> list[str]:
     parts.append(f"confusion table: {summary['n_scrapped_but_fine']} scrapped but fine, "
                  f"{summary['n_passed_but_would_shake']} passed but would shake, {summary['n_passed_and_fine']} "
                  f"passed and fine, {summary['n_scrapped_and_would_shake']} scrapped and would shake")
+    if "twin_check_tyres" in summary:
+        parts.append(f"the nonlinear car at 100 km/h for the {summary['twin_check_tyres']} worst tyres: the twin's hub "
+                     f"Fz and Fx orders within {100 * summary['twin_check_max_rel_dev']:.1f} % of the largest order")
+    else:
+        parts.append("the twin is not checked against the nonlinear car in the quick form (the full report checks "
+                     "the worst tyres; nu-report batch --nonlinear N)")
     if "mounting_median_gain_vs_random" in summary:
         head = summary["mounting_headline_metric"]
         text = (f"match mounting on the synthetic rim ({summary['rim_file']}): the optimum angle lowers the severity "

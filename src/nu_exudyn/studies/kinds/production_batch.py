@@ -14,6 +14,9 @@ from ...production.verdicts import CELLS, customer_limits_file, load_customer_li
 from .base import StudyKind
 
 QUICK_TYRES = 100
+#: the full form checks the twin against the nonlinear car for this many of the worst tyres (about a
+#: minute each); the quick form does not
+NONLINEAR_TYRES = 2
 EXAMPLE = ("production", "eol_synthetic.csv")
 RIM = ("production", "rim_synthetic.csv")
 
@@ -44,7 +47,7 @@ class ProductionBatch(StudyKind):
         if ctx.quick:
             eol = replace(eol, records=eol.records[:QUICK_TYRES])
             limit = None if limit is None else limit[:QUICK_TYRES]
-        batch = run_batch(eol, params, limit, rim=read_rim(rim))
+        batch = run_batch(eol, params, limit, rim=read_rim(rim), nonlinear=0 if ctx.quick else NONLINEAR_TYRES)
         df = batch.tyres
         df.insert(0, "error", "")
         df.insert(0, "status", "ok")
@@ -61,6 +64,9 @@ class ProductionBatch(StudyKind):
                "scrap_rate": float((ok["factory"] == "scrap").mean()),
                "would_shake_rate": float((ok["customer"] == "would_shake").mean())}
         out.update({f"n_{cell}": int((ok["cell"] == cell).sum()) for cell in CELLS.values()})
+        if "twin_check_max_rel_dev" in ok and ok["twin_check_max_rel_dev"].notna().any():
+            out["twin_check_tyres"] = int(ok["twin_check_max_rel_dev"].notna().sum())
+            out["twin_check_max_rel_dev"] = float(ok["twin_check_max_rel_dev"].max())
         if "severity_opt" in ok:
             head = next(iter(limits))
             out["mounting_headline_metric"] = head
