@@ -33,14 +33,14 @@ def _scatter_panel(ax, ok, summary, head):
         if len(sub):
             ax.plot(sub["rfv_pp_N"], sub[head], ".", ms=4, color=color, label=f"{label} ({len(sub)})")
     ax.axvline(summary["rfv_limit_N"], color="k", lw=0.8, ls=":")
-    ax.text(summary["rfv_limit_N"], ax.get_ylim()[1], " factory limit", fontsize=6, va="top")
+    ax.text(summary["rfv_limit_N"], ax.get_ylim()[1], " factory limit", fontsize=7, va="top")
     lim = summary["customer_limits"].get(head, {}).get("limit")
     if lim:
         ax.axhline(lim, color="k", lw=0.8, ls="--")
-        ax.text(ax.get_xlim()[1], lim, f"customer limit {lim:g} N ", fontsize=6, ha="right", va="bottom")
+        ax.text(ax.get_xlim()[1], lim, f"customer limit {lim:g} N ", fontsize=7, ha="right", va="bottom")
     ax.set_xlabel("factory: RFV pp, H1-H4 at 6 km/h [N]")
     ax.set_ylabel("hub Fz pp, max 80-120 km/h [N]")
-    ax.legend(fontsize=6, loc="lower right")
+    ax.legend(fontsize=7, loc="lower right")
     ax.set_title("predicted vs factory\n(colour: verdict on every customer limit)", fontsize=8)
 
 
@@ -56,7 +56,7 @@ def _mounting_panel(ax, ok, summary, head):
     ax.set_xlabel("hub Fz pp on the rim, max 80-120 km/h [N]")
     ax.set_ylabel("share of tyres above")
     ax.set_ylim(0, 1.02)
-    ax.legend(fontsize=6, loc="upper right")
+    ax.legend(fontsize=7, loc="upper right")
     ax.set_title("match mounting on the synthetic rim", fontsize=8)
 
 
@@ -73,6 +73,7 @@ def _shake_panel(ax, ok):
     for i, (_, v) in enumerate(bars):
         ax.text(i, 100 * v, f"{100 * v:.0f} %", ha="center", va="bottom", fontsize=7)
     ax.set_xticks(x, [b[0] for b in bars])
+    ax.set_ylim(0, 1.15 * max(100 * max(b[1] for b in bars), 1.0))
     ax.set_ylabel("tyres that would shake [%]")
     ax.set_title("customer complaints by mounting\n(random: expected share over angles)", fontsize=8)
 
