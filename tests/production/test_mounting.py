@@ -7,7 +7,7 @@ import pytest
 from nu_exudyn.diagnose.formats import read_data
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.production.batch import run_batch
-from nu_exudyn.production.mounting import Rim, read_rim
+from nu_exudyn.production.mounting import Rim, metric_at, optimum, read_rim, rim_response
 from nu_exudyn.production.verdicts import Limit
 
 from production_truth import machine_record, write_eol
@@ -40,6 +40,13 @@ def test_runout_equal_to_the_rims_at_the_opposite_angle_is_cancelled(tmp_path, o
     print(f"orders {orders}: optimum {t['mount_opt_deg']:.2f} deg (hand: 73.13), residual {100 * residual:.2f} %")
     assert residual < 0.05
     assert t["hub_Fz_pp_N_random_mean"] > 0.8 * t["hub_Fz_pp_N"]      # a random mounting does not cancel
+    # the grid search alone (without the marking rule's angle as a candidate) gets there too
+    o = b.summary["orders"]
+    A = rim_response(b.params, o, b.summary["speeds_kmh"], "unloaded")[None] * R.for_tyres(["T"], o)[:, None, :, None]
+    best, _, _ = optimum(A, b.Y, o, limits)
+    alone = metric_at(A, b.Y, best[:, None], o, PP.metric)[0, 0] / t["hub_Fz_pp_N"]
+    print(f"  search alone: {np.degrees(best[0]):.2f} deg, residual {100 * alone:.2f} %")
+    assert alone < 0.05
 
 
 def test_optimum_beats_random_and_rule_over_a_batch(tmp_path):
