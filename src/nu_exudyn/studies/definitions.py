@@ -33,6 +33,8 @@ class Study:
     phases_rad: tuple = (None,)             # chapter 5: stiffness-variation phases theta (None: as catalogued)
     axle: str = ""                          # kc: front | rear
     depends_on: tuple = ()                  # studies whose tables this one reads (conclusions)
+    radius_offsets_mm: tuple = ()           # tyre_beat: the front-right tyre's free-radius offsets
+    quick_radius_offsets_mm: tuple = ()
 
     def grid(self, quick: bool):
         """The operating points; the kind (``kinds.kind_of``) says what they are."""
@@ -122,6 +124,11 @@ STUDIES = {s.name: s for s in [
           title="Fixed axle, both rotation directions: conicity, ply-steer and lateral force variation (radial vehicle tyre)",
           kind="fixed_axle_lateral", tyre="radial_vehicle", nonuniformity_names=("conicity+ply_steer+lfv",),
           speeds_kmh=_grid(5.0, 150.0, 5.0), quick_speeds_kmh=(10.0, 80.0, 150.0)),
+    Study(name="tyre-beat", figure="beyond the thesis (its p. 1: 'only a single non-uniform tyre')",
+          title="Two front tyres with radial runout 0.9 mm, free radii dr apart: the beat of the steering and the hub",
+          kind="tyre_beat", tyre="radial_vehicle", models=("full_vehicle",), nonuniformity_names=("runout",),
+          speeds_kmh=(100.0,), radius_offsets_mm=(2.0, 3.0, 5.0, 8.0),
+          quick_speeds_kmh=(150.0,), quick_radius_offsets_mm=(10.0,)),
     Study(name="kc-front", figure="Table 3.1, Figs. 3.9, 3.10, 3.6",
           title="K&C rig, McPherson front: five tests and the full car eigenmodes",
           kind="kc", tyre="radial_vehicle", axle="front"),

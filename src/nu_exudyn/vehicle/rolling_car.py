@@ -27,10 +27,19 @@ from ..results import Result
 from .assembly import FullVehicle, CORNERS, G
 from ..driver.controllers import CruisePID
 from .rolling import CarTyre, BRAKE_SPIN_SCALE_RADPS, brake_torque
+from .corner_tyres import CornerTyre, corner_tyre, corner_tyre_params
 
 _POS, _VEL, _ACC = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity, exu.OutputVariableType.Acceleration
 _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
 _COORD = exu.OutputVariableType.Coordinates
+
+
+def _check_corners(field, mapping):
+    unknown = set(mapping) - set(CORNERS)
+    if unknown:
+        raise InputError(field, ", ".join(sorted(unknown)), f"unknown corner; known: {', '.join(CORNERS)}")
+    if not mapping and field == "corner_tyres":
+        raise InputError(field, "corners", "name at least one corner")
 
 
 @dataclass(frozen=True)
@@ -49,6 +58,10 @@ class RollingCar:
 
     ``nonuniformity``: carried by ``nonuniform_corner`` (default front left), whose longitudinal force is
     the contact law's (``nonuniform_longitudinal``); the other wheels use ``longitudinal``.
+    ``corner_tyres``: instead, a non-uniform tyre on any corner, corner -> :class:`~.corner_tyres.CornerTyre`
+    (its non-uniformity, free-radius offset and mounting angle) or a bare Nonuniformity; every corner
+    named carries ``nonuniform_longitudinal``, the others are uniform. The hub force is recorded at
+    ``nonuniform_corner`` if it is named, else at the first corner named (in ``CORNERS`` order).
     ``brake(t)`` -> share of the maximum brake torque [0..1]; ``drive``: a controller with
     ``step(dt, v_mps) -> torque_Nm`` (default: :meth:`default_cruise` at the start speed);
     ``drive=False``: no drive torque.
@@ -57,21 +70,39 @@ class RollingCar:
 
     def __init__(self, vehicle=None, case="unloaded", tyre="radial_vehicle", nonuniformity=None,
                  nonuniform_corner="fl", longitudinal="magic_formula", nonuniform_longitudinal="contact_law",
-                 mf_file=None, preload=None, tyre_models=None):
+                 mf_file=None, preload=None, tyre_models=None, corner_tyres=None):
         self.vehicle = car = vehicle if vehicle is not None else load_vehicle()
         self.case = case
         self.tyre = load_tyre(tyre)
         if nonuniform_corner not in CORNERS:
             raise ValueError(f"nonuniform_corner {nonuniform_corner!r}: expected one of {CORNERS}")
-        self.nonuniformity = nonuniformity or Nonuniformity()
+        if corner_tyres is None:
+            corner_tyres = {nonuniform_corner: CornerTyre(nonuniformity or Nonuniformity())}
+        elif nonuniformity is not None:
+            raise InputError("RollingCar", "nonuniformity", "give either nonuniformity or corner_tyres, not both")
+        else:
+            corner_tyres = {n: corner_tyre(v) for n, v in dict(corner_tyres).items()}
+            _check_corners("corner_tyres", corner_tyres)
+            if nonuniform_corner not in corner_tyres:
+                nonuniform_corner = next(n for n in CORNERS if n in corner_tyres)
+        self.corner_tyres = corner_tyres
         self.nonuniform_corner = nonuniform_corner
+        self.nonuniformity = corner_tyres[nonuniform_corner].mounted_nonuniformity
         tyre_models = dict(tyre_models or {})
-        unknown = set(tyre_models) - set(CORNERS)
-        if unknown:
-            raise InputError("tyre_models", ", ".join(sorted(unknown)), f"unknown corner; known: {', '.join(CORNERS)}")
-        bodies = {n: tyre_body(tyre_models.get(n, "single_point"), self.tyre,
-                               self.nonuniformity if n == nonuniform_corner else None) for n in CORNERS}
+        _check_corners("tyre_models", tyre_models)
+        #: the tyre set of each corner (a free-radius offset changes rf0 and re)
+        self.corner_params = {n: corner_tyre_params(self.tyre, corner_tyres[n].free_radius_offset_m)
+                              if n in corner_tyres else self.tyre for n in CORNERS}
+        bodies = {n: tyre_body(tyre_models.get(n, "single_point"), self.corner_params[n],
+                               corner_tyres[n].mounted_nonuniformity if n in corner_tyres else None)
+                  for n in CORNERS}
         standing = FullVehicle(car, case=case, tyre=tyre, preload=preload, tyre_free_radius_m=self.tyre.rf0_m)
+        for n, spring in standing.tyres.items():
+            # the standing car on each tyre's own free radius, so that it settles where the rolling one would
+            dr = self.corner_params[n].rf0_m - self.tyre.rf0_m
+            if dr:
+                offset = list(standing.mbs.GetObjectParameter(spring, "offset"))
+                standing.mbs.SetObjectParameter(spring, "offset", [offset[0], offset[1], offset[2] + dr])
         self.settled = standing.static_equilibrium()
         self._standing = standing
         self.fv = FullVehicle(car, case=case, tyre=tyre, preload=standing.preload_N, point_tyres=False)
@@ -93,7 +124,7 @@ class RollingCar:
                 b.total_mass_kg -= body.mass_kg       # the body's own adds it back
             side = "left" if name[1] == "l" else "right"
             mf = MagicFormulaTyre.from_file(mf_file, side=side)
-            t = CarTyre(name, body, mf, nonuniform_longitudinal if name == nonuniform_corner else longitudinal)
+            t = CarTyre(name, body, mf, nonuniform_longitudinal if name in corner_tyres else longitudinal)
             t.attach(b, c.wheel, (c.contact_point[0], c.contact_point[1], 0.0), spin_inertia, car.wheel.mass_kg)
             self.tyres[name] = t
         self.drive = None

@@ -13,7 +13,8 @@ from ...params.tyre import TyreParams
 
 KMH = 1 / 3.6
 #: the Study fields that only say which operating points run (a point's result does not depend on them)
-GRID_FIELDS = ("speeds_kmh", "quick_speeds_kmh", "speeds_mps", "freqs_hz", "quick_freqs_hz")
+GRID_FIELDS = ("speeds_kmh", "quick_speeds_kmh", "speeds_mps", "freqs_hz", "quick_freqs_hz", "radius_offsets_mm",
+               "quick_radius_offsets_mm")
 
 
 def grid_range(start, stop, step) -> tuple:
