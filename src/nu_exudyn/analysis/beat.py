@@ -53,6 +53,9 @@ def beat_fit(t_s, envelope, min_period_s: float, max_period_s: float) -> dict:
     modulation (1 - min/max), fit_rms (relative residual of the squared envelope)}."""
     t, e2 = np.asarray(t_s, float), np.asarray(envelope, float) ** 2
     t = t - t[0]
+    # the envelope is smooth on the scale of a beat: ~2000 samples fit it as well as every step does
+    every = max(1, len(t) // 2000)
+    t, e2 = t[::every], e2[::every]
     periods = np.geomspace(min_period_s, max_period_s, 200)
     cost = [_cosine_fit(t, e2, 2 * math.pi / T)[1] for T in periods]
     i = int(np.argmin(cost))
