@@ -1,5 +1,6 @@
 """The beat's analysis on two exact sinusoids (period 2 pi / |Omega1 - Omega2|), and the tyre-beat
 study's table, figure and caption drawn from it (no car run: the points are these synthetic runs)."""
+import json
 import math
 
 import matplotlib
@@ -7,6 +8,8 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
+from nu_exudyn.models.contact import ContactConstants, effective_radius_uniform  # noqa: E402
+from nu_exudyn.params.tyre import load_tyre  # noqa: E402
 from nu_exudyn.report.captions import caption  # noqa: E402
 from nu_exudyn.report.figures import study_figure  # noqa: E402
 from nu_exudyn.report.html import _table  # noqa: E402
@@ -28,7 +31,7 @@ def _two_tyres(dr_m, t_end=6.0, h=1e-3):
     hub = 50.0 * (np.sin(w1 * t) + 0.1 * np.sin(w2 * t))
     ch = {"time": t, "v_wheels_mps": np.full_like(t, V), "fl_Omega_radps": np.full_like(t, w1),
           "fr_Omega_radps": np.full_like(t, w2), "rack_ay_rel_mps2": s, "az_mps2": 0.2 * s,
-          "hub_Fx_N": hub, "hub_Fz_N": 2 * hub}
+          "hub_Fx_N": hub, "hub_Fz_N": 2 * hub, "fl_Fz_N": np.full_like(t, 4e3), "fr_Fz_N": np.full_like(t, 4e3)}
     return Result(channels=ch, units={}, meta={"step_s": h, "sim_per_wall": 1.0}), 2 * math.pi / abs(w1 - w2)
 
 
@@ -72,3 +75,27 @@ def test_tyre_beat_table_figure_and_caption(monkeypatch):
     assert not small, small
     text = caption(df, study, summary, [])
     assert "kinematic" in text and "nan" not in text and "(no label)" not in text
+
+
+def test_quick_report_beat_period_is_the_kinematic_one(quick_report):
+    """Issue 17's acceptance on the quick report's run (150 km/h, fronts 10 mm apart, a bit more than one
+    beat): the steering's (rack's) and the body's beat period within 5 % of 2 pi r1 r2 / (V |r1 - r2|),
+    with the effective radii the run measured; those radii are the contact law's at the run's mean loads
+    (eq. 4.19 or the set's table, plus the offset) to 0.05 mm (the runout moves re over a revolution and
+    the window is no whole number of revolutions)."""
+    out, rc = quick_report
+    s = json.loads((out / "tyre-beat" / "summary.json").read_text())
+    (label,) = [k.split("@", 1)[1] for k in s if k.startswith("beat_period_kinematic_s@")]
+    g = lambda q: s[f"{q}@{label}"]      # noqa: E731
+    assert s[f"run_status@{label}"] == "ok"
+    tyre = load_tyre(STUDIES["tyre-beat"].tyre)
+    c = ContactConstants.of(tyre)
+    for corner, offset in (("fl", 0.0), ("fr", g("free_radius_offset_mm") * 1e-3)):
+        law_re = effective_radius_uniform(c, g(f"Fz_{corner}_mean_N") / tyre.CFz_N_per_m) + offset
+        assert g(f"re_{corner}_m") == pytest.approx(law_re, abs=5e-5), corner
+    r1, r2, V = g("re_fl_m"), g("re_fr_m"), g("speed_mean_kmh") / 3.6
+    T = 2 * math.pi * r1 * r2 / (V * abs(r1 - r2))
+    assert 1.0 < T < 2.5
+    for q in ("rack_acceleration", "chassis_az"):
+        assert g(f"beat_period_{q}_s") == pytest.approx(T, rel=0.05), q
+        assert g(f"modulation_{q}") > 0.5, q           # it swells and fades: a beat, not a ripple

@@ -1,7 +1,8 @@
 """Four non-uniform tyres on the full car (issue 17 item 4): a tyre on any corner is the mirror of the
-same tyre on the other side, two equal tyres are the sum of each alone, and two front tyres a radius
-offset apart beat with the kinematic period of their effective rolling radii (computed here from the
-run's spin rates and speed, and from the contact law at the run's loads)."""
+same tyre on the other side, two equal tyres are the sum of each alone (and a tyre mounted half a turn
+round is subtracted), and (slow) two front tyres 2 mm apart at 100 km/h beat with the kinematic period of
+their effective rolling radii, computed here from the run's spin rates and speed and from the contact law
+at the run's loads. The reduced beat check reads the quick report (tests/report/test_tyre_beat_report.py)."""
 from dataclasses import replace
 import math
 
@@ -20,6 +21,9 @@ from nu_exudyn.vehicle.rolling_car import RollingCar
 
 TYRE = "radial_vehicle"
 SPEED_KMH, T_END_S = 80.0, 0.3
+#: superposition of the nonlinear car's runs at the wheel order, 0.3 s after the start at the speed:
+#: measured 0.8-2.1 % (the body still settles; the contact law is nonlinear in the deflection)
+SUPERPOSITION_TOL = 0.03
 
 
 def _centred_car():
@@ -36,7 +40,8 @@ def runs():
     uniform = Nonuniformity()
     # every front tyre named, so that both carry the contact law's longitudinal force in every run
     fronts = {"fl": {"fl": nu, "fr": uniform}, "fr": {"fl": uniform, "fr": CornerTyre(nu)},
-              "both": {"fl": nu, "fr": nu}, "none": {"fl": uniform, "fr": uniform}}
+              "both": {"fl": nu, "fr": nu}, "none": {"fl": uniform, "fr": uniform},
+              "opposed": {"fl": nu, "fr": CornerTyre(nu, mounting_angle_rad=math.pi)}}
     return {k: RollingCar(vehicle=vehicle, tyre=TYRE, corner_tyres=v, preload=preload,
                           nonuniform_corner="fr" if k == "fr" else "fl").run(SPEED_KMH, T_END_S)
             for k, v in fronts.items()}
@@ -62,19 +67,48 @@ def test_a_tyre_on_the_right_is_the_mirrored_tyre_on_the_left(runs):
         assert np.max(np.abs(right[q] + left[q])) < 0.02 * scale, q
 
 
-def test_two_equal_tyres_are_each_alone_added(runs):
-    """Equal tyres at equal angles on both fronts: each tyre's force variation is its own as the single
-    tyre's plus what the other one's brings over the body (the sum of the single-tyre runs less the
-    uniform car, to 3 % of the variation), and the pair is symmetric (rack acceleration ~ 0)."""
-    both, left, right, none = runs["both"], runs["fl"], runs["fr"], runs["none"]
-    late = both["time"] > 0.1
+def _order1(res, key, revolutions=2):
+    """Complex first-order amplitude of a channel against the front-left wheel's angle over the last
+    whole revolutions, a linear drift removed (the body still settles from the start at the speed)."""
+    phi = res["fl_phi_rad"]
+    w = phi >= phi[-1] - 2 * math.pi * revolutions
+    x = res[key][w]
+    x = x - np.polyval(np.polyfit(phi[w], x, 1), phi[w])
+    return 2 * np.mean(x * np.exp(-1j * phi[w]))
+
+
+def _superposed(pair, parts):
+    """For each front tyre's Fz and Fx: |order 1 of the pair - the sum of the parts' (sign, run)| over
+    the pair's own."""
+    out = {}
     for corner in ("fl", "fr"):
         for q in ("Fz_N", "Fx_N"):
             k = f"{corner}_{q}"
-            added = left[k] + right[k] - none[k]
-            assert np.max(np.abs(both[k] - added)[late]) < 0.03 * np.ptp(both[k][late]), k
+            added = sum(sign * _order1(r, k) for sign, r in parts)
+            out[k] = abs(_order1(pair, k) - added) / abs(_order1(pair, k))
+    return out
+
+
+def test_two_equal_tyres_are_each_alone_added(runs):
+    """Equal tyres at equal angles on both fronts: each tyre's force variation at the wheel order is
+    what it was alone plus what the other one brings over the body (the sum of the single-tyre runs less
+    the uniform car, to 3 %), and the pair is symmetric (rack acceleration ~ 0)."""
+    both, left, right, none = runs["both"], runs["fl"], runs["fr"], runs["none"]
+    for k, err in _superposed(both, ((1, left), (1, right), (-1, none))).items():
+        assert err < SUPERPOSITION_TOL, (k, err)
     assert np.max(np.abs(both["fl_Fz_N"] - both["fr_Fz_N"])) < 0.01 * np.ptp(both["fl_Fz_N"])
     assert np.max(np.abs(both["rack_ay_rel_mps2"])) < 0.02 * np.ptp(left["rack_ay_rel_mps2"])
+
+
+def test_a_tyre_mounted_half_a_turn_round_reverses_its_excitation(runs):
+    """The front-right tyre mounted at pi (its first-order runout the other way round): at the wheel
+    order the pair is the left tyre's run less the right tyre's excitation (superposition, to 3 %; the
+    second-order mean forces of a runout keep their sign and are left out by the order), and the rack's
+    acceleration adds up where equal tyres cancel it."""
+    opp, left, right, none = runs["opposed"], runs["fl"], runs["fr"], runs["none"]
+    for k, err in _superposed(opp, ((1, left), (-1, right), (1, none))).items():
+        assert err < SUPERPOSITION_TOL, (k, err)
+    assert abs(_order1(opp, "rack_ay_rel_mps2")) > 1.5 * abs(_order1(left, "rack_ay_rel_mps2"))
 
 
 def _beat_check(speed_kmh, dr_m, beats):
@@ -102,11 +136,6 @@ def _beat_check(speed_kmh, dr_m, beats):
         assert m[f"beat_period_{q}_s"][0] == pytest.approx(T_kin, rel=0.05), q
         assert m[f"modulation_{q}"][0] > 0.5, q             # it swells and fades: a beat, not a ripple
     return T_kin
-
-
-def test_beat_period_is_the_kinematic_one_short():
-    """The reduced form: 150 km/h, 10 mm apart (a beat of ~1.6 s), a bit more than one period."""
-    assert 1.0 < _beat_check(150.0, 10e-3, 1.15) < 2.5
 
 
 @pytest.mark.slow

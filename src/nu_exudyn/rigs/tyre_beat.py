@@ -74,6 +74,8 @@ def analyse(res, dr_m: float) -> dict:
     metrics = {"speed_mean_kmh": (3.6 * V_mean, "km/h"), "free_radius_offset_mm": (dr_m * 1e3, "mm"),
                "re_fl_m": (re_fl, "m"), "re_fr_m": (re_fr, "m"), "re_difference_mm": ((re_fr - re_fl) * 1e3, "mm"),
                "beat_period_kinematic_s": (T_kin, "s"), "record_s": (span, "s"),
+               "Fz_fl_mean_N": (float(np.mean(res["fl_Fz_N"][late])), "N"),
+               "Fz_fr_mean_N": (float(np.mean(res["fr_Fz_N"][late])), "N"),
                "sim_per_wall": (float(res.meta["sim_per_wall"]), "-")}
     histories = {}
     keep = np.arange(0, int(window.sum()), max(1, int(round(RECORD_EVERY_S / float(res.meta["step_s"])))))
