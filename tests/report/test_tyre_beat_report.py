@@ -43,9 +43,9 @@ def test_the_fitted_beat_is_the_difference_frequency_of_two_sinusoids():
     for q, _ in SIGNALS.values():
         assert m[f"beat_period_{q}_s"][0] == pytest.approx(T, rel=0.01), q
     # |1 + 0.6 e^{i x}| runs from 0.4 to 1.6; the hub's from 45 to 55 N
-    assert m["envelope_rack_acceleration_min"][0] == pytest.approx(0.4, abs=0.02)
-    assert m["envelope_rack_acceleration_max"][0] == pytest.approx(1.6, abs=0.02)
-    assert m["envelope_hub_Fx_max"][0] == pytest.approx(55.0, rel=0.01)
+    assert m["envelope_rack_acceleration_min_mps2"][0] == pytest.approx(0.4, abs=0.02)
+    assert m["envelope_rack_acceleration_max_mps2"][0] == pytest.approx(1.6, abs=0.02)
+    assert m["envelope_hub_Fx_max_N"][0] == pytest.approx(55.0, rel=0.01)
 
 
 def test_tyre_beat_table_figure_and_caption(monkeypatch):

@@ -15,7 +15,7 @@ from nu_exudyn.models.nonuniformity import Nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.params.vehicle import load_vehicle
 from nu_exudyn.rigs.full_vehicle import _preload
-from nu_exudyn.rigs.tyre_beat import SETTLE_S, analyse
+from nu_exudyn.rigs.tyre_beat import EDGE_S, SETTLE_S, analyse
 from nu_exudyn.vehicle.corner_tyres import CornerTyre
 from nu_exudyn.vehicle.rolling_car import RollingCar
 
@@ -120,7 +120,7 @@ def _beat_check(speed_kmh, dr_m, beats):
                      preload=_preload("unloaded"))
     re_nominal = tyre.rf0_m - tyre.rho0_m
     T_guess = 2 * math.pi * re_nominal ** 2 / (speed_kmh / 3.6 * dr_m)
-    res = car.run(speed_kmh, SETTLE_S + 0.2 + beats * T_guess)
+    res = car.run(speed_kmh, SETTLE_S + EDGE_S + beats * T_guess)
     late = res["time"] > SETTLE_S
     V = np.mean(res["v_wheels_mps"][late])
     r1, r2 = (V / np.mean(res[f"{c}_Omega_radps"][late]) for c in ("fl", "fr"))

@@ -38,9 +38,9 @@ def tyre_beat(df, study, summary):
             a_hub.plot(t, e, color=c, lw=1.0, ls=ls, label=f"{q}, {v}" if i == 0 or len(variants) < 3 else None)
     a_rack.set_ylabel("envelope of rack lateral\nacceleration [m/s^2]")
     a_hub.set_ylabel("envelope of front-left\nhub force [N]")
+    a_rack.set_ylim(bottom=0)
     for ax in (a_rack, a_hub):
         ax.set_xlabel("time [s]")
-        ax.set_ylim(bottom=0)
         ax.legend(fontsize=7, loc="best")
     # the period against the effective-radius difference: the kinematic curve at each speed's mean radius
     speeds = sorted({float(s) for s in df["speed_kmh"].dropna()})
@@ -87,7 +87,7 @@ def beat_caption(ok, summary) -> list[str]:
                      f"({g('beat_period_rack_acceleration_error_pct'):+.2g} %), chassis az "
                      f"{g('beat_period_chassis_az_s'):.3g} s, hub Fx {g('beat_period_hub_Fx_s'):.3g} s, "
                      f"hub Fz {g('beat_period_hub_Fz_s'):.3g} s; rack envelope "
-                     f"{g('envelope_rack_acceleration_min'):.2g} to {g('envelope_rack_acceleration_max'):.2g} m/s^2")
+                     f"{g('envelope_rack_acceleration_min_mps2'):.2g} to {g('envelope_rack_acceleration_max_mps2'):.2g} m/s^2")
     if "beat_period_rack_acceleration_max_abs_error_pct" in summary:
         parts.append(f"the steering's beat period is at most {summary['beat_period_rack_acceleration_max_abs_error_pct']:.2g} % "
                      "from the kinematic prediction")

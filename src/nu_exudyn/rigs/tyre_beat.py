@@ -30,13 +30,16 @@ from .full_vehicle import _preload
 
 #: skipped at the start: the car set to the speed settles its body and its cruise control
 SETTLE_S = 0.6
-#: trimmed at the end: the zero-phase filter's and the Hilbert transform's edge
-EDGE_S = 0.2
+#: trimmed at the end: the zero-phase filter's and the Hilbert transform's edge (the envelope of a record
+#: cut 0.7 s earlier differs from the full one's by 6 % 0.2 s before its end, 0.5 % at 0.5 s)
+EDGE_S = 0.5
 #: samples of the histories the table keeps [s]
 RECORD_EVERY_S = 0.01
 #: what the envelopes are taken of: result channel -> (quantity, unit)
 SIGNALS = {"rack_ay_rel_mps2": ("rack_acceleration", "m/s^2"), "hub_Fx_N": ("hub_Fx", "N"),
            "hub_Fz_N": ("hub_Fz", "N"), "az_mps2": ("chassis_az", "m/s^2")}
+#: the unit's suffix of a key
+SUFFIX = {"m/s^2": "mps2", "N": "N"}
 
 
 def nominal_beat_period(tyre, dr_m: float, speed_kmh: float) -> float:
@@ -75,8 +78,7 @@ def analyse(res, dr_m: float) -> dict:
                "re_fl_m": (re_fl, "m"), "re_fr_m": (re_fr, "m"), "re_difference_mm": ((re_fr - re_fl) * 1e3, "mm"),
                "beat_period_kinematic_s": (T_kin, "s"), "record_s": (span, "s"),
                "Fz_fl_mean_N": (float(np.mean(res["fl_Fz_N"][late])), "N"),
-               "Fz_fr_mean_N": (float(np.mean(res["fr_Fz_N"][late])), "N"),
-               "sim_per_wall": (float(res.meta["sim_per_wall"]), "-")}
+               "Fz_fr_mean_N": (float(np.mean(res["fr_Fz_N"][late])), "N")}
     histories = {}
     keep = np.arange(0, int(window.sum()), max(1, int(round(RECORD_EVERY_S / float(res.meta["step_s"])))))
     tw = t[window]
@@ -85,8 +87,8 @@ def analyse(res, dr_m: float) -> dict:
         fit = beat_fit(tw, env, 0.2 * span, 5.0 * span)
         metrics[f"beat_period_{q}_s"] = (fit["period_s"], "s")
         metrics[f"beat_period_{q}_error_pct"] = (100.0 * (fit["period_s"] / T_kin - 1.0), "%")
-        metrics[f"envelope_{q}_max"] = (fit["envelope_max"], unit)
-        metrics[f"envelope_{q}_min"] = (fit["envelope_min"], unit)
+        metrics[f"envelope_{q}_max_{SUFFIX[unit]}"] = (fit["envelope_max"], unit)
+        metrics[f"envelope_{q}_min_{SUFFIX[unit]}"] = (fit["envelope_min"], unit)
         metrics[f"modulation_{q}"] = (fit["modulation"], "-")
         histories[f"envelope_{q}"] = (tw[keep], env[keep], unit)
     return {"metrics": metrics, "histories": histories}

@@ -127,7 +127,7 @@ STUDIES = {s.name: s for s in [
     Study(name="tyre-beat", figure="beyond the thesis (its p. 1: 'only a single non-uniform tyre')",
           title="Two front tyres with radial runout 0.9 mm, free radii dr apart: the beat of the steering and the hub",
           kind="tyre_beat", tyre="radial_vehicle", models=("full_vehicle",), nonuniformity_names=("runout",),
-          speeds_kmh=(100.0,), radius_offsets_mm=(2.0, 3.0, 5.0, 8.0),
+          speeds_kmh=(100.0,), radius_offsets_mm=(2.0, 4.0, 8.0),
           quick_speeds_kmh=(150.0,), quick_radius_offsets_mm=(10.0,)),
     Study(name="kc-front", figure="Table 3.1, Figs. 3.9, 3.10, 3.6",
           title="K&C rig, McPherson front: five tests and the full car eigenmodes",

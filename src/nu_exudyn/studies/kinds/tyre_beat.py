@@ -17,9 +17,9 @@ from ...models.catalogue import named_nonuniformity
 from ...rigs.tyre_beat import beat_run
 from .base import StudyKind
 
-#: beat periods in a run: the full form two (the envelope's minimum and maximum each twice), quick a bit
-#: more than one (the fit's model is exact for two sinusoids: one period determines it)
-BEATS, QUICK_BEATS = 2.0, 1.15
+#: beat periods in a run: a bit more than one (the fit's model is exact for two sinusoids: one period
+#: determines it; the slow test runs two); the full form's longest (2 mm at 100 km/h) is ~15 s simulated
+BEATS, QUICK_BEATS = 1.3, 1.15
 #: the acceptance: the steering acceleration's beat period within this of the kinematic one
 PERIOD_TOLERANCE_PCT = 5.0
 COLUMNS = ["variant", "speed_kmh", "free_radius_offset_mm", "status", "error", "quantity", "x", "y", "unit",
