@@ -66,7 +66,7 @@ import numpy as np
 
 from ..models.contact import ContactLaw
 from ..models.linear import input_vector
-from .eigen import named_frequencies
+from .eigen import named_frequencies, reaction_stiffness
 from .solver import static_settings
 
 _CUR = exu.ConfigurationType.Current
@@ -207,6 +207,7 @@ class LinearCar:
         self._solver = exu.MainSolverStatic()
         self._solver.InitializeSolver(mbs, self.ss)
         self.K0, self.D0 = self._mechanism_jacobians()
+        self.K0 += reaction_stiffness(mbs, self.ss, self._solver)
         self.load_maps = self._load_maps()
         self._acc_maps()
 
