@@ -14,9 +14,10 @@ from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.rigs.full_vehicle_twin import car_order_response, linear_car
 
 TYRE = "radial_vehicle"
-#: one speed below and one above the front wheel hop (~79 km/h); the slow grid adds 10-20 km/h, where the
-#: twin's Fz is 8-9 % below the (now periodic) nonlinear car: an open point of issue 15
-DEFAULT_SPEEDS = (40.0, 120.0)
+#: one speed among the body modes (order 1 at 1.4 Hz: bounce 1.2, pitch 1.7, roll 1.9 Hz), where the
+#: constrained tangent's reaction stiffness matters most (without it the twin's Fz was 8 % low here), and
+#: one above the front wheel hop (~79 km/h); the slow test runs the whole grid
+DEFAULT_SPEEDS = (10.0, 120.0)
 FULL_GRID = (10.0, 20.0, 40.0, 60.0, 80.0, 100.0, 120.0, 150.0)
 
 
@@ -46,15 +47,11 @@ def _agree(tyre, speeds):
 
 
 def test_twin_agrees_with_the_nonlinear_car_runout(tyre):
-    """(a), reduced: 0.9 mm runout at two speeds (below and above the front wheel hop)."""
+    """(a), reduced: 0.9 mm runout at two speeds (among the body modes, above the front wheel hop)."""
     _agree(tyre, DEFAULT_SPEEDS)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="issue 15, open: with the nonlinear car now periodic to 1 % at every "
-                   "speed, the twin's Fz is 8.0 % (10 km/h) and 8.6 % (20 km/h) below it; 40-150 km/h agree "
-                   "within 5 %. Cause not found yet (candidates: the twin's start is the settled car, not the "
-                   "rolling equilibrium; no cruise control in the twin; damper secants at small strokes)")
 def test_twin_agrees_with_the_nonlinear_car_runout_full_grid(tyre):
     """(a): 0.9 mm runout over 10-150 km/h."""
     _agree(tyre, FULL_GRID)
@@ -62,17 +59,62 @@ def test_twin_agrees_with_the_nonlinear_car_runout_full_grid(tyre):
 
 def test_twin_modes_are_the_eigen_analysis(tyre):
     """(b): the crossings of order 1 with the twin's modes (v = 2 pi re f) are the eigen-analysis's
-    (point-spring car, rolling=True) within 2 %. Body roll within 3 %: it rests on the lateral tyre
-    constraint, which the eigen-analysis takes as a weak stand-in spring (1e4 N/m; its roll moves 2 %
-    for 3e3 N/m, +15 % for 3e4 N/m) and the twin as slip forces (velocity-like: no stiffness)."""
+    (point-spring car, rolling=True) within 2 %, every mode. Body roll is the closest (-1.8 %): it rests
+    on the lateral tyre constraint, which the eigen-analysis takes as a weak stand-in spring (1e4 N/m)
+    and the twin as slip forces (velocity-like: no stiffness) plus the Magic Formula's position terms."""
     from nu_exudyn.rigs.full_vehicle import full_vehicle_resonances
     eigen = {r.mode: r.speed_kmh(1) for r in full_vehicle_resonances(TYRE)}
     row = car_order_response(tyre, Nonuniformity.first_harmonic_runout(1e-3), [80.0]).iloc[0]
     re = ContactLaw(tyre).re0_m
     for mode, v_eigen in eigen.items():
         v_twin = 2 * math.pi * re * row[f"twin_{mode.replace(' ', '_')}_Hz"] * 3.6
-        tol = 0.03 if mode == "body roll" else 0.02
-        assert v_twin == pytest.approx(v_eigen, rel=tol), mode
+        assert v_twin == pytest.approx(v_eigen, rel=0.02), mode
+
+
+def test_constrained_tangent_is_the_static_solution():
+    """The constrained tangent that the twin and the eigen-analysis share (K of Exudyn's linearisation
+    plus the constraint reactions' stiffness, vehicle.eigen.reaction_stiffness) predicts the car's
+    static sag under a chassis load as Exudyn's nonlinear static solver finds it (+-200 N: the secant,
+    1 %). Without the reactions' part the car is > 10 % too soft (the twin's low-speed Fz gap)."""
+    import exudyn as exu
+    from nu_exudyn.rigs.full_vehicle import _preload
+    from nu_exudyn.vehicle.assembly import FullVehicle
+    from nu_exudyn.vehicle.eigen import reaction_stiffness
+    from nu_exudyn.vehicle.solver import static_settings
+    cur = exu.ConfigurationType.Current
+    fv = FullVehicle(case="unloaded", preload=_preload("unloaded"), rolling=True)
+    mbs, sd, ss = fv.mbs, fv.mbs.systemData, static_settings()
+    load = mbs.CreateForce(itemNumber=fv.chassis, loadVector=[0.0, 0.0, 0.0], show=False)
+    mbs.Assemble()
+    fv.static_equilibrium()
+    z = mbs.GetNodeODE2Index(fv.builder.node(fv.chassis)) + 2
+    q0 = np.array(sd.GetODE2Coordinates(cur))
+    M, K, _, _, N = exu.solver.ComputeLinearizedSystem(mbs, ss, returnConstraintNullspace=True)
+    K, N = np.asarray(K), np.asarray(N)
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, ss)
+    lam = np.array(sd.GetAECoordinates(cur))
+    sd.SetODE2Coordinates(q0, cur)
+    solver.ComputeODE2RHS(mbs)
+    r0 = np.array(solver.GetSystemResidual())[:len(q0)]
+    mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, -1.0])
+    solver.ComputeODE2RHS(mbs)
+    F = np.array(solver.GetSystemResidual())[:len(q0)] - r0          # generalized force of 1 N down
+    mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, 0.0])
+    sd.SetAECoordinates(lam, cur)
+    Kr = reaction_stiffness(mbs, ss, solver)
+    sag = {}
+    for name, Kt in (("tangent", K + Kr), ("no reactions", K)):
+        sag[name] = float((N.T @ np.linalg.solve(N @ Kt @ N.T, N @ F))[z])
+    heights = []
+    for P in (200.0, -200.0):
+        mbs.SetLoadParameter(load, "loadVector", [0.0, 0.0, -P])
+        sd.SetODE2Coordinates(q0, exu.ConfigurationType.Initial)
+        assert mbs.SolveStatic(ss)
+        heights.append(float(sd.GetODE2Coordinates(cur)[z]))
+    secant = (heights[0] - heights[1]) / 400.0
+    assert sag["tangent"] == pytest.approx(secant, rel=0.01)
+    assert abs(sag["no reactions"] / secant - 1) > 0.10
 
 
 def test_twin_tyre_is_the_fixed_axle_linearisation(tyre):
