@@ -38,8 +38,16 @@ radius table re(rho) (eq. 4.19 as a lookup table; it has a node at the nominal d
 radial inputs (wheel height, runout) are differenced over +-0.5 mm, the mean of the two segments).
 
 Constraints: q = q0 + N^T eta with N the nullspace of the constraint Jacobian at q0 (SVD, as
-``ComputeODE2Eigenvalues`` does), so the twin has the eigen-analysis's coordinates. At the angular
-frequency omega of wheel order k (omega = k Omega0, Omega0 = V / re the rolling wheel's spin rate):
+``ComputeODE2Eigenvalues`` does), so the twin has the eigen-analysis's coordinates. The stiffness is the
+constrained tangent: besides -dR/dq, the constraint reactions' stiffness -d(-C_q^T lambda0)/dq at the
+reactions lambda0 that balance the base (:func:`.eigen.reaction_stiffness`, shared with the
+eigen-analysis). Exudyn's linearisation leaves that term out; on the car (joints carrying kN) it is
+13 % of the vertical stiffness, and without it the twin's hub Fz was 8-9 % below the nonlinear car at
+10-20 km/h, where order 1 meets the body modes (issue 15; tests/vehicle/test_linear_car.py checks the
+tangent against Exudyn's nonlinear static solution).
+
+At the angular frequency omega of wheel order k (omega = k Omega0, Omega0 = V / re the rolling wheel's
+spin rate):
 
     [ -w^2 N M N^T + i w N D N^T + N K N^T     -N R_s ] [eta]   [N R_w]
     [ -(S_q + i w S_v) N^T                  i w - S_s ] [ s ] = [ S_w ] w_k                      (2)
@@ -52,11 +60,13 @@ the chassis at the rack centre) are linear in (q, q', q'', s, w), their maps tak
 
 Base state: the rolling car's settled start (the standing car's static equilibrium on point springs
 carrying the rolling tyre's vertical law, every body at V, wheels at V/re, slip states zero), i.e. the
-state the time-domain run starts from. It is not the exact rolling equilibrium: the Magic-Formula
-tyres' offsets (ply steer, conicity: ~30-50 N lateral, ~110 N longitudinal at zero slip) are
-unbalanced there; they enter the linearisation only through geometric terms. Not modelled: the cruise
-control (PI on forward speed, 0.3 Hz bandwidth) and the lane keeper; nonlinearity and lift-off (the
-twin is linear: a dynamic contact-force amplitude above the static load is flagged, not clipped).
+state the time-domain run's shared start is settled from. It is not the exact rolling equilibrium: the
+Magic-Formula tyres' offsets and the axles' toe (lagged slip angles up to 0.004 rad at the rear in
+the rolling equilibrium) are unbalanced there; they enter only through geometric terms and the reactions'
+fit. Not modelled: the cruise control (PI on forward speed, ~0.3 Hz bandwidth: a tenth of its gains
+moved the nonlinear car's 10 km/h Fz by 0.7 %) and the lane keeper; nonlinearity and lift-off (the twin
+is linear: a dynamic contact-force amplitude above the static load is flagged, not clipped; the
+nonlinear car's amplitudes per mm of runout at 10 km/h were the same within 0.4 % for 0.45-1.8 mm).
 """
 from dataclasses import dataclass
 import math
