@@ -63,7 +63,12 @@ carrying the rolling tyre's vertical law, every body at V, wheels at V/re, slip 
 state the time-domain run's shared start is settled from. It is not the exact rolling equilibrium: the
 Magic-Formula tyres' offsets and the axles' toe (lagged slip angles up to 0.004 rad at the rear in
 the rolling equilibrium) are unbalanced there; they enter only through geometric terms and the reactions'
-fit. Not modelled: the cruise control (PI on forward speed, ~0.3 Hz bandwidth: a tenth of its gains
+fit. The settled start is also the right base for the dampers: its strut stroke velocities are exactly
+zero, so the central difference straddles the curves' kink and takes the mean of bump and rebound
+slopes (the first-harmonic rate of the stroke the non-uniformity drives). Linearised at the nonlinear
+car's settled rolling state instead (issue 15's candidate), the residual stroke velocities there
+(5e-6 to 3e-4 m/s, above the 1e-6 m/s step) pick one side's slope: the damping alone moved the 80 km/h
+hub Fx from 71.3 N to 58.0 N (nonlinear car 73.7 N), its positions and slip states < 1 %. Not modelled: the cruise control (PI on forward speed, ~0.3 Hz bandwidth: a tenth of its gains
 moved the nonlinear car's 10 km/h Fz by 0.7 %) and the lane keeper; nonlinearity and lift-off (the twin
 is linear: a dynamic contact-force amplitude above the static load is flagged, not clipped; the
 nonlinear car's amplitudes per mm of runout at 10 km/h were the same within 0.4 % for 0.45-1.8 mm).
