@@ -60,8 +60,9 @@ def test_twin_agrees_with_the_nonlinear_car_runout_full_grid(tyre):
 def test_twin_modes_are_the_eigen_analysis(tyre):
     """(b): the crossings of order 1 with the twin's modes (v = 2 pi re f) are the eigen-analysis's
     (point-spring car, rolling=True) within 2 %, every mode. Body roll is the closest (-1.8 %): it rests
-    on the lateral tyre constraint, which the eigen-analysis takes as a weak stand-in spring (1e4 N/m)
-    and the twin as slip forces (velocity-like: no stiffness) plus the Magic Formula's position terms."""
+    on the lateral tyre constraint, which the eigen-analysis takes as a weak stand-in spring (1e4 N/m,
+    not derived: without it pitch and roll come out 3 % below the twin's) and the twin as slip forces
+    (velocity-like: no stiffness) plus the Magic Formula's position terms."""
     from nu_exudyn.rigs.full_vehicle import full_vehicle_resonances
     eigen = {r.mode: r.speed_kmh(1) for r in full_vehicle_resonances(TYRE)}
     row = car_order_response(tyre, Nonuniformity.first_harmonic_runout(1e-3), [80.0]).iloc[0]
