@@ -64,7 +64,11 @@ WEIGHTINGS = {
 AXIS_WEIGHTING = {"x": "Wd", "y": "Wd", "z": "Wk"}
 
 
-def get_weighting(name: str) -> Weighting:
+def get_weighting(name) -> Weighting:
+    """The weighting of a name in :data:`WEIGHTINGS`, or a :class:`Weighting` itself (another standard's
+    weighting of the same structure: ISO 5349-1's Wh, :mod:`.iso5349`)."""
+    if isinstance(name, Weighting):
+        return name
     try:
         return WEIGHTINGS[name]
     except KeyError:

@@ -15,6 +15,13 @@ Each wheel carries one tyre whose forces act on the wheel body (ISO 8855 road fr
   (:class:`~nu_exudyn.models.magic_formula.MagicFormulaTyre`) at the lagged slip angle alpha' (state)
   and the wheel's camber, combined with kappa' (= u/sigma_kappa for the contact-law tyre). The thesis's
   non-uniform tyre had no lateral force; ours has it, so every wheel holds the car on track.
+* lateral non-uniformities (issue 17: conicity, ply-steer, LFV, lateral runout / wobble): the fixed
+  axle's lateral contact law (:class:`~nu_exudyn.models.lateral_contact.LateralLaw`, the one copy) at the
+  wheel's spin angle, added to the PAC2002 Fy and Mz (superposition: the offsets are small against the
+  cornering forces, Pacejka's zero-slip offsets S_Hy/S_Vy act the same way); mounted by
+  :func:`mounting`. Choices: the law's terms are the low-speed machine values (lateral runout's already
+  carry the relaxation over the travelled distance, which does not depend on speed), independent of
+  the load, faded at standstill and zero in lift-off like the other horizontal forces.
 * moments about the wheel centre: horizontal forces act at the contact point, shifted along the heading
   by drc/dphi, which gives the thesis's moment -Fz drc/dphi about the axle (eq. 4.11).
 * standstill (issue 20): on a braked wheel below VXLOW = 1 m/s the lagged forces fade into dry
@@ -51,6 +58,7 @@ from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNode
                                   VObjectConnectorCartesianSpringDamper as VCartesian,
                                   VObjectRotationalMass1D as VRotor)
 
+from ..models.lateral_contact import LateralLaw
 from ..models.magic_formula import MagicFormulaTyre
 from ..models.tyre_body import TyreBody, WheelCarrier
 
@@ -131,6 +139,23 @@ def _lag_step(x, target_rate, decay, h):
     return x * e + target_rate / decay * (1.0 - e)
 
 
+def mounting(corner: str):
+    """(side, rolling direction) of a tyre on a corner ("fl", "rr", ...) for its lateral terms.
+
+    Choice: every tyre is mounted with its reference side (the lateral law's +y_t, models/effects/
+    lateral_base) outboard, as a car's tyres are fitted with their serial side out. On a left corner the
+    tyre's axes are the car's (y_t = +y, x_t = y_t x z = +x: the car rolls it 'clockwise', s = +1); on a
+    right corner y_t = -y and x_t = -x, so forward travel is its counter-clockwise run (s = -1) and its
+    Fy is -Fy_t in car axes (Mz about the common z stays). Consequences: a conicity pulls towards the
+    tyre's reference side, so the same tyre on the other front corner pulls the other way (the mirror
+    image); a ply-steer pulls the same way on either side (it reverses with both the axes and the
+    direction), as uniformity practice has it; a mirrored car takes the mirror-image tyre (ply-steer of
+    opposite sign). The in-plane law reads the spin angle phi on both sides unchanged: the phase between
+    a right tyre's lateral terms (material angle -phi) and its in-plane ones is that of the mirror tyre."""
+    side = 1 if corner[1] == "l" else -1
+    return side, side
+
+
 class CarTyre:
     """One tyre on one wheel of the car.
 
@@ -151,6 +176,11 @@ class CarTyre:
         self._sigma = law.constants.sigma
         n = law.nonuniformity
         self._uniform = n.is_uniform
+        # the lateral non-uniformities: the fixed axle's lateral contact law (one copy), mounted as
+        # :func:`mounting` says, on top of the Magic Formula's Fy and Mz
+        self.side, direction = mounting(name)
+        self.lateral = LateralLaw(n, direction)
+        self._lateral = not self.lateral.is_zero
         self._loads = self._rim_loads = None
         self.masses = ()                   # (node, mass) of every body of the corner below the hub
         self.spring = None
@@ -222,13 +252,19 @@ class CarTyre:
         kappa_lag = q_x / self._sigma if contact_law else q_x
         Fx_mf, Fy, Mz = self.mf.forces(kappa_lag, alpha_lag, gamma, Fz, V)
         Fx = self.law.constants.CFx * q_x if contact_law else Fx_mf
+        fy_nu = mz_nu = 0.0
+        if self._lateral:
+            # phi: the spin angle (0 when the in-plane part is uniform, so read it here)
+            fy_t, mz_nu = self.lateral(phi if not self._uniform else self.spin_angle(mbs))
+            fy_nu = self.side * fy_t
+            Fy, Mz = Fy + fy_nu, Mz + mz_nu
         if w_stick > 0.0:
             Fx, Fy, Mz = ((1.0 - w_stick) * f for f in (Fx, Fy, Mz))
             self._stick_step = (w_stick, ex, ey, r, self._friction(Fz) * max(Fz, 0.0))
         else:
             self._stick_step = None
         if Fz <= 0.0:
-            Fx = Fy = Mz = 0.0
+            Fx = Fy = Mz = fy_nu = mz_nu = 0.0
         F = [Fx * ex[0] + Fy * ey[0], Fx * ex[1] + Fy * ey[1], 0.0]
         # horizontal forces at the contact point; Fz (applied at the centre by the spring) with its arm
         # shifted by drc/dphi along the heading: the moment -Fz drc/dphi of eq. 4.11
@@ -255,6 +291,7 @@ class CarTyre:
             mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
             mbs.SetLoadParameter(self._loads[2], "load", spin)
         self.last = {"force": F, "torque": M, "Fx_N": Fx, "Fy_N": Fy, "Fx_lag_N": Fx, "Fy_lag_N": Fy, "Fz_N": Fz, "Mz_Nm": Mz, "r_m": r,
+                     "Fy_nonuniform_N": fy_nu, "Mz_nonuniform_Nm": mz_nu,
                      "V_mps": V, "Omega_radps": Omega, "phi_rad": phi, "gamma_rad": gamma,
                      "kappa_lag": kappa_lag, "alpha_lag_rad": alpha_lag,
                      "kappa_kinematic": minus_vsx / abs(V) if abs(V) > 0.1 else 0.0, "spin_axis": a, "M_axle_Nm": M_axle,

@@ -6,7 +6,8 @@ cruise control on the forward speed (reaction on the chassis: a body-mounted fin
 between wheels and hubs with the front/rear split of Table A.2, and integrates with generalized-alpha.
 :meth:`RollingCar.run` returns a :class:`~nu_exudyn.results.Result` of time histories in SI units:
 chassis CoG position/velocity/acceleration and attitude, the rack's lateral acceleration relative to
-the chassis at the rack centre, the front-left hub force (from the equations of motion of the bodies
+the chassis at the rack centre, the steering wheel's rotational acceleration, the compliance torque and
+the rack force (:meth:`~.steering.Rack.outputs`; the wheel is held unless the caller released the rack), the front-left hub force (from the equations of motion of the bodies
 below the hub, the wheel and its tyre body's: tyre force + unbalance + weight - m a), and each tyre's
 forces and slips. Any tyre body (:mod:`~nu_exudyn.models.tyre_body`) goes on any corner (``tyre_models``).
 """
@@ -256,7 +257,8 @@ class RollingCar:
             mbs.Assemble()
         keys = ("time", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "yaw", "yaw_rate",
                 "v_body", "vy_body", "ay_body", "ax_body", "v_wheels", "beta", "delta_sw", "fl_steer", "fr_steer", "rl_steer", "rr_steer",
-                "rack_ay_rel", "hub_Fx", "hub_Fy", "hub_Fz", "drive_torque")
+                "rack_ay_rel", "hub_Fx", "hub_Fy", "hub_Fz", "drive_torque",
+                "steering_wheel_acc", "steering_torque", "rack_force")
         rec = {k: [] for k in keys}
         for name in self.tyres:
             for q in ("Fx", "Fy", "Fz", "Omega", "kappa", "alpha", "phi"):
@@ -321,6 +323,9 @@ class RollingCar:
                 Rw = mbs_.GetNodeOutput(self.tyres[corner].rim.node, _ROT)
                 rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
             rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
+            # issue 17: the steering wheel's shake, the driver's torque and the tie rods' force on the rack
+            for k, x in zip(("steering_wheel_acc", "steering_torque", "rack_force"), rack.outputs(self.builder, fv.chassis)):
+                rec[k].append(x)
             for name, tyre in self.tyres.items():
                 o = tyre.last      # the horizontal forces of the step just taken
                 o["Fz_N"] = tyre.vertical(mbs_)
@@ -369,7 +374,9 @@ class RollingCar:
               "ay_body": "ay_body_mps2", "ax_body": "ax_body_mps2", "v_wheels": "v_wheels_mps", "beta": "beta_rad", "delta_sw": "delta_sw_rad",
               "fl_steer": "fl_steer_rad", "fr_steer": "fr_steer_rad",
               "rl_steer": "rl_steer_rad", "rr_steer": "rr_steer_rad", "rack_ay_rel": "rack_ay_rel_mps2",
-              "hub_Fx": "hub_Fx_N", "hub_Fy": "hub_Fy_N", "hub_Fz": "hub_Fz_N", "drive_torque": "drive_torque_Nm"}
+              "hub_Fx": "hub_Fx_N", "hub_Fy": "hub_Fy_N", "hub_Fz": "hub_Fz_N", "drive_torque": "drive_torque_Nm",
+              "steering_wheel_acc": "steering_wheel_acc_radps2", "steering_torque": "steering_torque_Nm",
+              "rack_force": "rack_force_N"}
 
     def _result(self, rec, wall, t_end_s, h, speed_kmh) -> Result:
         out, units = {}, {}

@@ -18,6 +18,14 @@ Frame: ISO 8855 (x forward, y left, z up). Bodies and joints, all relative to th
   :meth:`Rack.steer` makes the offset a function of time (a manoeuvre's steering-wheel angle),
   :meth:`Rack.release` deactivates it (free steering wheel: eq. 3.1 with no driver torque).
 The pinion carries a tiny numerical inertia: it adds I_p / r_p^2 to the rack's mass.
+
+Outputs (issue 17, :meth:`Rack.outputs`): the steering wheel's rotational acceleration relative to the
+chassis about the column [rad/s^2] (zero while the hold holds it: a shake needs the released wheel), the
+torque in the compliance c, d [N m] (what the driver's hands hold, eq. 3.1), and the rack force: the tie
+rods' force on the rack along the rack axis [N] (+y, to the left), from the rack's equation of motion
+m_rack a = F_tierods + F_pinion with the pinion's force F_pinion = -(compliance torque) / r_p
+(massless pinion), so no constraint reaction (whose sign Exudyn flips between static and dynamic solves)
+is read. Eq. 3.1's F_rack is this force.
 """
 from dataclasses import dataclass, field
 
@@ -29,6 +37,8 @@ from exudyn.itemInterface import (MarkerBodiesRelativeRotationCoordinate, Marker
 
 RACK_AXIS = np.array([0.0, 1.0, 0.0])
 COLUMN_AXIS = np.array([-1.0, 0.0, 0.0])
+_ROT, _ACC = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.Acceleration
+_ALPHA = exu.OutputVariableType.AngularAcceleration
 PINION_INERTIA_KGM2 = 1e-7          # numerical floor: 2 g at the rack (1e-7 / 0.0068^2)
 
 
@@ -44,6 +54,7 @@ class Rack:
     centre: np.ndarray
     pinion_radius_m: float
     markers: dict = field(default_factory=dict)
+    _rack_mass_kg: float = None
 
     def rack_travel_m(self, builder) -> float:
         """Rack displacement along +y relative to the chassis [m] (= r_p delta_p)."""
@@ -70,6 +81,25 @@ class Rack:
             return float(delta_sw(t))
         self.mbs.SetObjectParameter(self.hold, "offsetUserFunction", offset)
         self.mbs.SetObjectParameter(self.hold, "activeConnector", True)
+
+    def outputs(self, builder, chassis) -> tuple:
+        """(steering-wheel rotational acceleration relative to the chassis about the column [rad/s^2],
+        compliance torque on the steering wheel [N m], rack force [N]) now (module docstring)."""
+        mbs = self.mbs
+        n_ch = builder.node(chassis)
+        R = np.asarray(mbs.GetNodeOutput(n_ch, _ROT)).reshape(3, 3)
+        alpha_ch = np.asarray(mbs.GetNodeOutput(n_ch, _ALPHA))
+        alpha_sw = np.asarray(mbs.GetNodeOutput(builder.node(self.steering_wheel), _ALPHA))
+        # the relative rate is along the column, so the column's own turning adds nothing to its derivative
+        acc = float((alpha_sw - alpha_ch) @ (R @ COLUMN_AXIS))
+        # Exudyn's coordinate spring force: k (q_sw - q_p) + d (q_sw' - q_p'), +f on the pinion (marker 0)
+        torque_on_pinion = float(mbs.GetObjectOutput(self.coupling, exu.OutputVariableType.Force))
+        a_rack = float(np.asarray(mbs.GetNodeOutput(builder.node(self.rack), _ACC)) @ (R @ RACK_AXIS))
+        if self._rack_mass_kg is None:
+            self._rack_mass_kg = float(mbs.GetObjectParameter(self.rack, "physicsMass"))
+        # the pinion pushes the rack with torque_on_pinion / r_p (the gear's virtual work, massless pinion)
+        rack_force = self._rack_mass_kg * a_rack - torque_on_pinion / self.pinion_radius_m
+        return acc, -torque_on_pinion, rack_force
 
     def release(self):
         """Free steering wheel: the hold is switched off; the wheel turns with its inertia and eq. 3.1."""

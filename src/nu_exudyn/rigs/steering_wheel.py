@@ -1,0 +1,111 @@
+"""The steering wheel of the car driving straight with one non-uniform front tyre (issue 17 item 3).
+
+Two models of one operating point (speed, non-uniformity on the front left):
+
+* the nonlinear car (:class:`SteeringWheelRig`: the straight run of :mod:`.full_vehicle` through the one
+  periodic steady state, with the steering outputs of :meth:`~nu_exudyn.vehicle.steering.Rack.outputs`
+  and the rack force added to the checked outputs). ``steering="free"``: the steering wheel released
+  (hands off: eq. 3.1 with no driver torque), so it shakes; ``"held"``: held rigidly (the rack force the
+  hands hold, no wheel motion). Every effect, in-plane and lateral, acts (the lateral ones through the
+  car's lateral contact law, :mod:`~nu_exudyn.vehicle.rolling`);
+* the frequency-domain twin (:mod:`.full_vehicle_twin`), valid for the held wheel and the in-plane
+  effects only (it linearises the car with the wheel held and has no lateral input): its rack force
+  follows from its rack acceleration relative to the chassis, a_rel, by the compliance the held wheel
+  leaves, F = k_rack y + d_rack y' + m_rack a (y = -a_rel / w^2 at order frequency w; the rack's absolute
+  acceleration taken as a_rel + the CoG's lateral acceleration, a 2 kg rack: < 1 % of the compliance force).
+
+Hand-arm weighting: the rim's tangential acceleration r_rim * (steering-wheel rotational acceleration),
+weighted with ISO 5349-1 Wh (:mod:`~nu_exudyn.analysis.iso5349`) order by order (the periodic state is a
+sum of wheel orders), beside the unweighted rms. ``RIM_RADIUS_M`` is ASSUMED (a 380 mm steering wheel;
+Table A.7 gives only its inertia).
+"""
+from dataclasses import replace
+import math
+
+import numpy as np
+
+from ..analysis import iso5349
+from .full_vehicle import StraightRunRig
+from .full_vehicle_twin import linear_car, order_phasors
+from .steady import ORDERS, steady_point
+
+#: channel of the RollingCar Result -> column stem and unit
+STEERING_CHANNELS = {"steering_wheel_acc_radps2": ("sw_acc", "radps2"), "rack_force_N": ("rack_force", "N"),
+                     "steering_torque_Nm": ("sw_torque", "Nm")}
+STEERING = ("free", "held")
+RIM_RADIUS_M = 0.19          # ASSUMED: steering-wheel rim radius (the hands' grip)
+SYNTH_POINTS = 512
+
+
+class SteeringWheelRig(StraightRunRig):
+    """:class:`~.full_vehicle.StraightRunRig` with the steering wheel free or held and its outputs."""
+
+    output_units = {**StraightRunRig.output_units, **dict(STEERING_CHANNELS.values())}
+    state_channels = StraightRunRig.state_channels + tuple(STEERING_CHANNELS)
+
+    def __init__(self, tyre, nonuniformity, speed_kmh: float, steering: str = "free", **kw):
+        if steering not in STEERING:
+            raise ValueError(f"steering {steering!r}: expected one of {STEERING}")
+        super().__init__(tyre, nonuniformity, speed_kmh, **kw)
+        self.steering = steering
+        if steering == "free":
+            self.car.fv.axles["front"].rack.release()
+        self.periodicity = replace(self.periodicity, checked=("Fx", "Fz", "rack_force"))
+
+    def output_channels(self, states: dict) -> dict:
+        out = super().output_channels(states)
+        out.update({stem: states[ch] for ch, (stem, _) in STEERING_CHANNELS.items()})
+        return out
+
+
+def hand_arm(sw_acc_orders: dict, wheel_hz: float) -> dict:
+    """Unweighted and Wh-weighted rms [m/s^2] of the rim acceleration from {order: amplitude [rad/s^2]}."""
+    k = sorted(sw_acc_orders)
+    a = np.array([RIM_RADIUS_M * sw_acc_orders[n] for n in k])
+    f = np.array([n * wheel_hz for n in k])
+    return {"sw_rim_rms_mps2": float(np.sqrt(np.sum(a ** 2) / 2.0)),
+            "sw_rim_Wh_rms_mps2": iso5349.weighted_rms_harmonics(a, f)}
+
+
+def car_point(tyre, nonuniformity, speed_kmh: float, steering: str = "free", case: str = "unloaded") -> dict:
+    """One operating point of the nonlinear car: the steady-state scalars of every output
+    (``sw_acc_h1_radps2``, ``rack_force_pp_N``, ``Fy_h1_N``, ...) and the hand-arm values."""
+    rig = SteeringWheelRig(tyre, nonuniformity, speed_kmh, steering, case=case)
+    st = steady_point(rig)
+    out = st.scalars(ORDERS)
+    wheel_hz = rig.V / rig.law.re0_m / (2 * math.pi)
+    out.update(hand_arm({n: out[f"sw_acc_h{n}_radps2"] for n in ORDERS}, wheel_hz))
+    out.update({"model": "full_vehicle", "steering": steering, "wheel_frequency_Hz": wheel_hz,
+                "step_s": rig.step_s, "sim_per_wall": st.result.meta["sim_per_wall"]})
+    return out
+
+
+def twin_rows(tyre, nonuniformity, speeds_kmh, case: str = "unloaded", orders=ORDERS) -> list:
+    """The twin's held-wheel rack force per speed (module docstring): ``rack_force_h{k}_N``,
+    ``rack_force_pp_N``; ``sw_acc`` is zero (held)."""
+    from ..vehicle.linear_car import OUTPUTS
+    lc = linear_car(tyre, case)
+    s = lc.car.vehicle.steering
+    k_r, d_r, m_r = s.compliance_rate_rack_N_per_m, s.compliance_damping_rack_Ns_per_m, s.rack_mass_kg
+    i_rel, i_ay = list(OUTPUTS).index("rack_ay_rel"), list(OUTPUTS).index("ay")
+    phi = np.arange(SYNTH_POINTS) * 2 * math.pi / SYNTH_POINTS
+    rows = []
+    for v in speeds_kmh:
+        twin = lc.at_speed(float(v))
+        row = {"model": "full_vehicle_twin", "steering": "held", "speed_kmh": float(v), "status": "ok", "error": "",
+               "wheel_frequency_Hz": twin.Omega0_radps / (2 * math.pi)}
+        sig = np.zeros(SYNTH_POINTS)
+        for n in orders:
+            row[f"rack_force_h{n}_N"] = 0.0
+            row[f"sw_acc_h{n}_radps2"] = 0.0
+        for n, y in order_phasors(twin, nonuniformity).items():
+            w = n * twin.Omega0_radps
+            a_rel = y[i_rel]
+            F = (-k_r / w ** 2 + d_r / (1j * w)) * a_rel + m_r * (a_rel + y[i_ay])
+            sig += np.imag(F * np.exp(1j * n * phi))
+            if n in orders:
+                row[f"rack_force_h{n}_N"] = float(abs(F))
+        row["rack_force_pp_N"] = float(np.ptp(sig))
+        row["sw_acc_pp_radps2"] = 0.0
+        rows.append(row)
+    return rows
