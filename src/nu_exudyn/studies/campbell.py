@@ -41,10 +41,14 @@ def quarter_car_modes(params: TyreParams, tyre_models) -> list[dict]:
 def full_car_modes(tyre) -> list[dict]:
     from ..vehicle.assembly import FullVehicle
     from ..vehicle.eigen import modes
+    from ..vehicle.steering import steering_wheel_mode_hz
     car = FullVehicle(tyre=tyre, rolling=True)
     car.static_equilibrium()
+    # issue 17: the released steering wheel's own mode (eq. 3.1; the eigen-analysis holds the wheel)
     return [{"model": "full_vehicle", "tyre_model": FULL_CAR_TYRE, "mode": name, "freq_hz": float(f)}
-            for name, f in modes(car).items()]
+            for name, f in modes(car).items()] + [
+        {"model": "full_vehicle", "tyre_model": FULL_CAR_TYRE, "mode": "steering wheel",
+         "freq_hz": steering_wheel_mode_hz(car.vehicle.steering)}]
 
 
 def run_campbell(study, params: TyreParams, tyre=None) -> pd.DataFrame:

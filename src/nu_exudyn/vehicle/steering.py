@@ -106,6 +106,15 @@ class Rack:
         self.mbs.SetObjectParameter(self.hold, "activeConnector", False)
 
 
+def steering_wheel_mode_hz(steering) -> float:
+    """The steering system's own mode [Hz], estimated: the steering wheel J_sw on the compliance c of
+    eq. 3.1 with the rack taken as held by the tyres' steer stiffness, f = sqrt(c / J_sw) / 2 pi with
+    c = k_rack r_p^2. The wheel's J_sw / r_p^2 (~600 kg at the rack) is not small against the rack side,
+    so the coupled mode of the released wheel on the car lies near, not at, this value."""
+    c = steering.compliance_rate_rack_N_per_m * steering.pinion_radius_m ** 2
+    return float(np.sqrt(c / steering.steering_wheel_inertia_kgm2) / (2 * np.pi))
+
+
 def _relative_rotation(mbs, chassis, body, local):
     # the data node counts revolutions, so the angle runs on past +-pi (a steering wheel turns 1.5 times)
     revolutions = mbs.AddNode(NodeGenericData(numberOfDataCoordinates=1, initialCoordinates=[0.0]))
