@@ -96,7 +96,7 @@ class Rack:
         torque_on_pinion = float(mbs.GetObjectOutput(self.coupling, exu.OutputVariableType.Force))
         a_rack = float(np.asarray(mbs.GetNodeOutput(builder.node(self.rack), _ACC)) @ (R @ RACK_AXIS))
         if self._rack_mass_kg is None:
-            self._rack_mass_kg = float(mbs.GetObjectParameter(self.rack, "physicsMass"))
+            self._rack_mass_kg = float(mbs.GetObjectParameter(self.rack, "mass"))
         # the pinion pushes the rack with torque_on_pinion / r_p (the gear's virtual work, massless pinion)
         rack_force = self._rack_mass_kg * a_rack - torque_on_pinion / self.pinion_radius_m
         return acc, -torque_on_pinion, rack_force
