@@ -7,6 +7,7 @@ CH5 = {"model", "nonuniformity", "phase_rad", "speed_kmh", "Fx_amp_N", "Fz_amp_N
 REQUIRED = {
     "fixed-axle-runout": {"speed_kmh", "Fx_pp_N", "Fz_pp_N"},
     "fixed-axle-stiffness": {"speed_kmh", "Fx_pp_N", "Fz_pp_N"},
+    "steering-wheel": {"model", "effect", "speed_kmh", "steering", "rack_force_pp_N", "rack_force_h1_N"},
     "frf-axle-height": {"speed_mps", "freq_hz", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
     "frf-runout": {"speed_kmh", "gain_linear_N_per_m", "gain_nonlinear_N_per_m"},
     "fixed-axle-tyre-models": {"tyre_model", "speed_kmh", "Fx_pp_N", "Fz_pp_N", "Fx_h1_N", "Fz_h1_N"},
