@@ -94,3 +94,39 @@ def test_conicity_pull_is_the_bicycle_models_and_the_mirror_car_mirrors_it():
     for k in ("hub_Fy_N", "rack_force_N", "delta_sw_rad"):
         a, b = float(np.mean(left[k][late])), float(np.mean(right[k][late]))
         assert a == pytest.approx(-b, rel=0.02, abs=1e-6), k
+
+
+def _order1(res, corner, key, t_from):
+    """Order-1 phasor (x = Im(X e^{i phi})) of channel ``key`` in the tyre's own angle, by least squares
+    with a mean and a linear trend over t >= t_from."""
+    t = res["time"]
+    m = t >= t_from
+    phi = res[f"{corner}_phi_rad"][m]
+    A = np.column_stack([np.sin(phi), np.cos(phi), np.ones(m.sum()), t[m] - t[m].mean()])
+    c = np.linalg.lstsq(A, res[key][m], rcond=None)[0]
+    return complex(c[0], c[1])       # a sin + b cos = Im((a + i b) e^{i phi})
+
+
+def _straight(corner, effects, speed_kmh=80.0, t_end=2.0):
+    from nu_exudyn.rigs.full_vehicle import _preload
+    from nu_exudyn.vehicle.rolling_car import RollingCar
+    car = RollingCar(vehicle=_centred_car(), nonuniformity=Nonuniformity(tuple(effects)), nonuniform_corner=corner,
+                     preload=_preload("unloaded"))
+    return car.run(speed_kmh, t_end)
+
+
+@pytest.mark.slow
+def test_no_lateral_nonuniformity_no_hub_lfv_and_the_mirror_tyre_mirrors_it():
+    """The symmetric car at 80 km/h: with no non-uniformity the hub's order-1 Fy is below 1 % of the one
+    an LFV of 60 N peak-to-peak brings; the mirror-image tyre on the front right (its LFV phase -p - pi:
+    mounted reference side out it sees the material angle -phi, :func:`~nu_exudyn.vehicle.rolling.mounting`)
+    gives the mirrored hub Fy, -1 times the front left's, within 3 %."""
+    from nu_exudyn.models.effects.lateral_force_variation import LateralForceVariation
+    p = 0.4
+    t0 = 1.0
+    lfv_l = _order1(_straight("fl", (LateralForceVariation.of_pp({1: 60.0}, {1: p}),)), "fl", "hub_Fy_N", t0)
+    none = _order1(_straight("fl", ()), "fl", "hub_Fy_N", t0)
+    lfv_r = _order1(_straight("fr", (LateralForceVariation.of_pp({1: 60.0}, {1: -p - np.pi}),)), "fr", "hub_Fy_N", t0)
+    assert abs(lfv_l) > 20.0
+    assert abs(none) < 0.01 * abs(lfv_l)
+    assert abs(lfv_r + lfv_l) < 0.03 * abs(lfv_l)

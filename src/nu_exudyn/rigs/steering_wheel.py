@@ -25,7 +25,7 @@ import math
 import numpy as np
 
 from ..analysis import iso5349
-from .full_vehicle import StraightRunRig
+from .full_vehicle import MAX_STEP_S, SETTLE_S, StraightRunRig, _preload
 from .full_vehicle_twin import linear_car, order_phasors
 from .steady import ORDERS, steady_point
 
@@ -35,6 +35,24 @@ STEERING_CHANNELS = {"steering_wheel_acc_radps2": ("sw_acc", "radps2"), "rack_fo
 STEERING = ("free", "held")
 RIM_RADIUS_M = 0.19          # ASSUMED: steering-wheel rim radius (the hands' grip)
 SYNTH_POINTS = 512
+_RELEASED = {}
+
+
+def released_equilibrium(speed_kmh: float, case: str, tyre, settle_s: float = SETTLE_S):
+    """The uniform car's rolling equilibrium with the steering wheel released: (CarState, front-left spin
+    rate [rad/s], simulated s), once per process and speed. The held car's equilibrium (the chapter-5
+    start) is not one for the released wheel: the wheel settles to its own angle (the car's lateral CoG
+    offset pulls it) in a slow transient that each point would otherwise carry."""
+    from ..params.tyre import load_tyre
+    from ..vehicle.rolling_car import RollingCar
+    params = load_tyre(tyre)
+    key = (round(float(speed_kmh), 9), case, params.content_hash, float(settle_s))
+    if key not in _RELEASED:
+        car = RollingCar(case=case, tyre=params, preload=_preload(case))
+        car.fv.axles["front"].rack.release()
+        res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+        _RELEASED[key] = (car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]), float(settle_s))
+    return _RELEASED[key]
 
 
 class SteeringWheelRig(StraightRunRig):
@@ -50,7 +68,18 @@ class SteeringWheelRig(StraightRunRig):
         self.steering = steering
         if steering == "free":
             self.car.fv.axles["front"].rack.release()
-        self.periodicity = replace(self.periodicity, checked=("Fx", "Fz", "rack_force"))
+        # the rule tests the outputs the effect drives: a lateral effect leaves the in-plane hub forces at
+        # a few newtons, where the car's own non-periodic ~0.3 N (full_vehicle.FORCE_FLOOR_N) dominates
+        from ..models.lateral_contact import LateralLaw
+        lateral = not LateralLaw(nonuniformity).is_zero if nonuniformity is not None else False
+        checked = ("Fy", "rack_force") if lateral and nonuniformity.is_uniform else ("Fx", "Fz", "rack_force")
+        self.periodicity = replace(self.periodicity, checked=checked)
+
+    def start(self):
+        if self.steering == "held" or self.method == "settle":
+            return super().start()
+        state, Omega, self.shared_start_s = released_equilibrium(self.speed_kmh, self.case, self.tyre, self.settle_s)
+        return state, 0.0, Omega
 
     def output_channels(self, states: dict) -> dict:
         out = super().output_channels(states)
