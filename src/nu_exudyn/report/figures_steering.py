@@ -1,35 +1,32 @@
-"""The steering-wheel figure and caption (study kind ``steering_wheel``): the rack force per effect
-against speed (twin lines, held wheel; nonlinear-car markers, wheel released) and the released wheel's
-shake at the rim, unweighted and ISO 5349-1 Wh-weighted, with a comparison of the effects."""
+"""The steering-wheel figure and caption (study kind ``steering_wheel``): the rack force and the released
+steering wheel's shake at the rim (unweighted and ISO 5349-1 Wh-weighted) per effect against speed, the
+twin as lines (in-plane effects), the nonlinear car as markers (every effect), and the effects compared."""
 import textwrap
 
 from .plotting import a4, failed_note, figure, ok_rows
 
 TWIN, CAR = "full_vehicle_twin", "full_vehicle"
+STYLE = {(TWIN, "free"): dict(lw=1.2), (TWIN, "held"): dict(lw=0.8, ls=":"),
+         (CAR, "free"): dict(marker="o", ms=4, lw=0), (CAR, "held"): dict(marker="^", ms=4, lw=0)}
 
 
 def steering_wheel(df, study, summary):
-    fig, (a_f, a_w) = figure(2, 1, height_in=6.0, sharex=True)
+    fig, (a_f, a_w) = figure(2, 1, height_in=6.5, sharex=True)
     ok = ok_rows(df)
     effects = list(dict.fromkeys(df["effect"])) if "effect" in df else []
     colour = {e: f"C{i % 10}" for i, e in enumerate(effects)}
-    for (model, effect), g in ok.groupby(["model", "effect"], sort=False):
+    for (model, steering, effect), g in ok.groupby(["model", "steering", "effect"], sort=False):
         g = g.sort_values("speed_kmh")
-        if model == TWIN:
-            a_f.plot(g["speed_kmh"], g["rack_force_pp_N"], color=colour[effect], lw=1.2, label=f"{effect} (twin, held)")
-        else:
-            a_f.plot(g["speed_kmh"], g["rack_force_pp_N"], color=colour[effect], marker="o", ms=4, lw=0,
-                     label=f"{effect} (car, released)")
-            a_w.plot(g["speed_kmh"], g["sw_rim_rms_mps2"], color=colour[effect], marker="o", ms=4, lw=0.8,
-                     label=f"{effect}, unweighted")
-            a_w.plot(g["speed_kmh"], g["sw_rim_Wh_rms_mps2"], color=colour[effect], marker="s", ms=4, lw=0.8,
-                     ls="--", mfc="none", label=f"{effect}, Wh")
+        style = {**STYLE.get((model, steering), {}), "color": colour[effect]}
+        who = "twin" if model == TWIN else "car"
+        a_f.plot(g["speed_kmh"], g["rack_force_pp_N"], **style, label=f"{effect} ({who}, {steering})")
+        if steering == "free":
+            a_w.plot(g["speed_kmh"], g["sw_rim_Wh_rms_mps2"], **style, label=f"{effect} ({who}), Wh")
+            if model == TWIN:
+                a_w.plot(g["speed_kmh"], g["sw_rim_rms_mps2"], color=colour[effect], lw=0.6, ls="--")
     a_f.set_ylabel("rack force, peak-to-peak [N]")
-    a_w.set_ylabel("steering-wheel rim acceleration, rms [m/s$^2$]")
+    a_w.set_ylabel("steering-wheel rim acceleration\nrms, Wh-weighted (thin dashed: unweighted) [m/s$^2$]")
     a_w.set_xlabel("forward speed V [km/h]")
-    if not len(ok) or not (ok["model"] == CAR).any():
-        a_w.text(0.5, 0.5, "the released steering wheel is a nonlinear-car result: full form only",
-                 transform=a_w.transAxes, ha="center", fontsize=8, color="0.4")
     for ax in (a_f, a_w):
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=6, ncol=3, loc="best")
@@ -39,30 +36,36 @@ def steering_wheel(df, study, summary):
     return fig
 
 
-def _ranked(summary, model, key):
-    vals = {k.split(".")[1]: v for k, v in summary.items() if k.startswith(model + ".") and k.endswith(key)}
-    return sorted(vals.items(), key=lambda kv: -kv[1])
+def _by_effect(summary, prefix, key):
+    """{effect: value} of summary keys ``{prefix}.{effect}.{key}``."""
+    out = {}
+    for k, v in summary.items():
+        if k.startswith(prefix + ".") and k.endswith("." + key):
+            out[k[len(prefix) + 1:-len(key) - 1]] = v
+    return out
 
 
 def steering_caption(ok, summary) -> list[str]:
     """The axes, what is valid where, and the effects compared (largest first)."""
-    parts = ["lines: the frequency-domain twin, steering wheel held rigidly, in-plane effects only (it has no "
-             "lateral input and linearises the held car); markers: the nonlinear car with the steering wheel "
-             "released (hands off: thesis eq. 3.1 with no driver torque), every effect; the rack force is the tie "
-             "rods' force on the rack; the rim acceleration is the wheel's rotational acceleration times an "
-             "assumed 0.19 m rim radius, weighted order by order with ISO 5349-1 Wh (dashed) beside the "
-             "unweighted value; Wh falls as 1/f above 16 Hz, so the higher orders count less"]
-    for model, what in ((TWIN, "twin (held wheel)"), (CAR, "car (released wheel)")):
-        r = _ranked(summary, model, ".rack_force_pp_max_N")
-        if r:
-            at = {k.split(".")[1]: v for k, v in summary.items() if k.startswith(model + ".")
-                  and k.endswith("rack_force_pp_max_speed_kmh")}
-            parts.append(f"largest rack force, {what}: " + ", ".join(
-                f"{e} {v:.3g} N pp at {at.get(e, float('nan')):.0f} km/h" for e, v in r))
-    r = _ranked(summary, CAR, ".sw_rim_Wh_rms_max_mps2")
-    if r:
-        parts.append("the effects by Wh-weighted steering-wheel shake: " + ", ".join(f"{e} {v:.3g} m/s2" for e, v in r)
-                     + "; a constant offset (conicity, ply-steer) pulls (a mean rack force) but does not shake")
+    parts = ["the steering wheel is released (hands off: thesis eq. 3.1 with no driver torque) unless marked "
+             "held; lines: the frequency-domain twin, in-plane effects only (it has no lateral input), dotted "
+             "with the wheel held; markers: the nonlinear car, every effect; the rack force is the tie rods' "
+             "force on the rack; the rim acceleration is the wheel's rotational acceleration times an assumed "
+             "0.19 m rim radius, weighted order by order with ISO 5349-1 Wh beside the unweighted value (Wh "
+             "falls as 1/f above 16 Hz); the steering wheel's own mode, sqrt(c/J_sw)/2 pi, is on the Campbell "
+             "diagram"]
+    for prefix, what in ((f"{TWIN}-free", "twin"), (f"{CAR}-free", "car")):
+        shake = _by_effect(summary, prefix, "sw_rim_Wh_rms_max_mps2")
+        at = _by_effect(summary, prefix, "sw_rim_Wh_rms_max_speed_kmh")
+        force = _by_effect(summary, prefix, "rack_force_pp_max_N")
+        if shake:
+            ranked = sorted(shake, key=lambda e: -shake[e])
+            parts.append(f"{what}, the effects by their largest Wh-weighted shake: " + ", ".join(
+                f"{e} {shake[e]:.3g} m/s2 at {at.get(e, float('nan')):.0f} km/h"
+                f" (rack {force.get(e, float('nan')):.3g} N pp)" for e in ranked))
+    if any(k.startswith(f"{CAR}-free.conicity") or k.startswith(f"{CAR}-free.ply_steer") for k in summary):
+        parts.append("a constant offset (conicity, ply-steer) pulls (a mean rack force, see the table) but does "
+                     "not shake the wheel")
     return parts
 
 

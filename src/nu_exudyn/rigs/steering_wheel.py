@@ -20,6 +20,7 @@ sum of wheel orders), beside the unweighted rms. ``RIM_RADIUS_M`` is ASSUMED (a 
 Table A.7 gives only its inertia).
 """
 from dataclasses import replace
+from functools import lru_cache
 import math
 
 import numpy as np
@@ -73,7 +74,10 @@ class SteeringWheelRig(StraightRunRig):
         from ..models.lateral_contact import LateralLaw
         lateral = not LateralLaw(nonuniformity).is_zero if nonuniformity is not None else False
         checked = ("Fy", "rack_force") if lateral and nonuniformity.is_uniform else ("Fx", "Fz", "rack_force")
-        self.periodicity = replace(self.periodicity, checked=checked)
+        # the released wheel's car has no driver: its heading and steering wheel wander slowly (the car's
+        # lateral CoG offset pulls), a drift that is no wheel order; the rule's joint trend removal
+        # (steady.Periodicity.detrend) keeps the periodic part and drops it
+        self.periodicity = replace(self.periodicity, checked=checked, detrend=steering == "free")
 
     def start(self):
         if self.steering == "held" or self.method == "settle":
@@ -109,32 +113,59 @@ def car_point(tyre, nonuniformity, speed_kmh: float, steering: str = "free", cas
     return out
 
 
-def twin_rows(tyre, nonuniformity, speeds_kmh, case: str = "unloaded", orders=ORDERS) -> list:
-    """The twin's held-wheel rack force per speed (module docstring): ``rack_force_h{k}_N``,
-    ``rack_force_pp_N``; ``sw_acc`` is zero (held)."""
+@lru_cache(maxsize=2)
+def released_twin(tyre, case: str = "unloaded"):
+    """The twin of the car with the steering wheel released, built once per process."""
+    from ..vehicle.linear_car import LinearCar
+    return LinearCar(tyre=tyre, case=case, preload=_preload(case), release_steering=True)
+
+
+def steering_phasors(steering, a_rel, a_ay, w, released: bool):
+    """(steering-wheel acceleration [rad/s^2], rack force [N]) phasors at angular frequency w from the
+    rack's acceleration relative to the chassis a_rel and the CoG's lateral acceleration a_ay.
+
+    Rack travel y = -a_rel / w^2 = r_p delta_p. Released wheel: the compliance is its only load (eq. 3.1,
+    J_sw theta'' = c (delta_p - theta) + d (delta_p' - theta'), the chassis's own rotation about the
+    column neglected), so theta = delta_p (c + i w d) / (c - J w^2 + i w d); held: theta = 0. Rack force
+    (tie rods on the rack) = m_rack a + (compliance torque on the pinion's side) / r_p, the rack's
+    absolute acceleration taken as a_rel + a_ay (2 kg: < 1 % of the compliance force)."""
+    rp = steering.pinion_radius_m
+    c = steering.compliance_rate_rack_N_per_m * rp ** 2
+    d = steering.compliance_damping_rack_Ns_per_m * rp ** 2
+    J = steering.steering_wheel_inertia_kgm2
+    delta_p = -a_rel / w ** 2 / rp
+    theta = delta_p * (c + 1j * w * d) / (c - J * w ** 2 + 1j * w * d) if released else 0j
+    torque_on_pinion = (c + 1j * w * d) * (theta - delta_p)
+    return -w ** 2 * theta, steering.rack_mass_kg * (a_rel + a_ay) - torque_on_pinion / rp
+
+
+def twin_rows(tyre, nonuniformity, speeds_kmh, steering: str = "free", case: str = "unloaded", orders=ORDERS) -> list:
+    """The twin per speed (module docstring): ``rack_force_h{k}_N``, ``sw_acc_h{k}_radps2`` and their
+    peak-to-peak (synthesised from all orders), the hand-arm values."""
     from ..vehicle.linear_car import OUTPUTS
-    lc = linear_car(tyre, case)
+    if steering not in STEERING:
+        raise ValueError(f"steering {steering!r}: expected one of {STEERING}")
+    lc = released_twin(tyre, case) if steering == "free" else linear_car(tyre, case)
     s = lc.car.vehicle.steering
-    k_r, d_r, m_r = s.compliance_rate_rack_N_per_m, s.compliance_damping_rack_Ns_per_m, s.rack_mass_kg
     i_rel, i_ay = list(OUTPUTS).index("rack_ay_rel"), list(OUTPUTS).index("ay")
     phi = np.arange(SYNTH_POINTS) * 2 * math.pi / SYNTH_POINTS
     rows = []
     for v in speeds_kmh:
         twin = lc.at_speed(float(v))
-        row = {"model": "full_vehicle_twin", "steering": "held", "speed_kmh": float(v), "status": "ok", "error": "",
-               "wheel_frequency_Hz": twin.Omega0_radps / (2 * math.pi)}
-        sig = np.zeros(SYNTH_POINTS)
+        wheel_hz = twin.Omega0_radps / (2 * math.pi)
+        row = {"model": "full_vehicle_twin", "steering": steering, "speed_kmh": float(v), "status": "ok",
+               "error": "", "wheel_frequency_Hz": wheel_hz}
+        sig = {"sw_acc": np.zeros(SYNTH_POINTS), "rack_force": np.zeros(SYNTH_POINTS)}
         for n in orders:
-            row[f"rack_force_h{n}_N"] = 0.0
-            row[f"sw_acc_h{n}_radps2"] = 0.0
+            row[f"rack_force_h{n}_N"] = row[f"sw_acc_h{n}_radps2"] = 0.0
         for n, y in order_phasors(twin, nonuniformity).items():
-            w = n * twin.Omega0_radps
-            a_rel = y[i_rel]
-            F = (-k_r / w ** 2 + d_r / (1j * w)) * a_rel + m_r * (a_rel + y[i_ay])
-            sig += np.imag(F * np.exp(1j * n * phi))
-            if n in orders:
-                row[f"rack_force_h{n}_N"] = float(abs(F))
-        row["rack_force_pp_N"] = float(np.ptp(sig))
-        row["sw_acc_pp_radps2"] = 0.0
+            acc, force = steering_phasors(s, y[i_rel], y[i_ay], n * twin.Omega0_radps, steering == "free")
+            for stem, unit, p in (("sw_acc", "radps2", acc), ("rack_force", "N", force)):
+                sig[stem] += np.imag(p * np.exp(1j * n * phi))
+                if n in orders:
+                    row[f"{stem}_h{n}_{unit}"] = float(abs(p))
+        row["rack_force_pp_N"] = float(np.ptp(sig["rack_force"]))
+        row["sw_acc_pp_radps2"] = float(np.ptp(sig["sw_acc"]))
+        row.update(hand_arm({n: row[f"sw_acc_h{n}_radps2"] for n in orders}, wheel_hz))
         rows.append(row)
     return rows

@@ -183,10 +183,13 @@ class LinearCar:
     """The rolling car (uniform tyres, the non-uniform corner's law probed), built once; linearised at any
     speed by :meth:`at_speed` (see the module docstring)."""
 
-    def __init__(self, tyre="radial_vehicle", case="unloaded", vehicle=None, preload=None, nonuniform_corner="fl"):
+    def __init__(self, tyre="radial_vehicle", case="unloaded", vehicle=None, preload=None, nonuniform_corner="fl",
+                 release_steering=False):
         from .rolling_car import RollingCar
         self.car = car = RollingCar(vehicle=vehicle, case=case, tyre=tyre, preload=preload,
                                     nonuniform_corner=nonuniform_corner)
+        if release_steering:        # issue 17: the hands-off steering wheel (eq. 3.1 with no driver torque)
+            car.fv.axles["front"].rack.release()
         self.corner = nonuniform_corner
         self.mbs = mbs = car.mbs
         self.tyre = car.tyres[nonuniform_corner]

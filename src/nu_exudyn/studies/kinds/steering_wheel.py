@@ -1,10 +1,11 @@
 """Kind ``steering_wheel``: the steering wheel's shake and the rack force against speed for each in-plane
 and lateral effect on the front-left tyre (issue 17 item 3; rigs/steering_wheel).
 
-Points ``(model, effect, speed_kmh)``: the frequency-domain twin (held wheel, in-plane effects: where
-it is valid) at every speed of the grid, quick form included; the nonlinear car with the steering wheel
-released (every effect, the shake itself and its ISO 5349-1 Wh weighting) at :data:`CAR_SPEEDS_KMH`
-in the full form only (a car point costs minutes: the quick form stays within its time aim).
+Points ``(model, steering, effect, speed_kmh)``: the frequency-domain twin (in-plane effects: it has no
+lateral input) with the steering wheel released (hands off) at every speed of the grid, quick form
+included, and held (full form); the nonlinear car with the wheel released, every effect (the lateral
+ones only here) at :data:`CAR_SPEEDS_KMH`, full form only (a car point costs minutes: the quick form
+stays within its time aim).
 """
 from functools import partial
 
@@ -28,11 +29,11 @@ def is_lateral(nonuniformity) -> bool:
 
 
 def _point(tyre, params, point):
-    model, name, v = point
+    model, steering, name, v = point
     nu = named_nonuniformity(name, params)
     if model == TWIN:
-        return twin_rows(tyre, nu, [v])[0]
-    return car_point(tyre, nu, v, "free")
+        return twin_rows(tyre, nu, [v], steering)[0]
+    return car_point(tyre, nu, v, steering)
 
 
 class SteeringWheel(StudyKind):
@@ -47,9 +48,10 @@ class SteeringWheel(StudyKind):
         speeds = super().grid(study, quick)
         names = list(study.nonuniformity_names)
         in_plane = [n for n in names if not is_lateral(named_nonuniformity(n, params))]
-        pts = [(TWIN, n, float(v)) for n in in_plane for v in speeds]
+        pts = [(TWIN, "free", n, float(v)) for n in in_plane for v in speeds]
         if not quick:
-            pts += [(CAR, n, v) for n in names for v in CAR_SPEEDS_KMH]
+            pts += [(TWIN, "held", n, float(v)) for n in in_plane for v in speeds]
+            pts += [(CAR, "free", n, v) for n in names for v in CAR_SPEEDS_KMH]
         return pts
 
     def run(self, study, params, ctx):
@@ -57,8 +59,8 @@ class SteeringWheel(StudyKind):
         grid = self.grid(study, ctx.quick)
         rows = ctx.points(partial(_point, tyre, params), grid, study.name)
         df = pd.DataFrame(rows)
-        for col, vals in (("speed_kmh", [p[2] for p in grid]), ("effect", [p[1] for p in grid]),
-                          ("model", [p[0] for p in grid])):
+        for col, vals in (("speed_kmh", [p[3] for p in grid]), ("effect", [p[2] for p in grid]),
+                          ("steering", [p[1] for p in grid]), ("model", [p[0] for p in grid])):
             if col in df:
                 df = df.drop(columns=col)
             df.insert(0, col, vals)
@@ -73,15 +75,18 @@ class SteeringWheel(StudyKind):
                   + [c for c in df if c not in lead and c not in ("status", "error")]]
 
     def summary(self, study, df, params):
-        """Per effect: the largest rack force peak-to-peak (and its speed) of the twin and of the car, and
-        the car's largest Wh-weighted rim acceleration."""
+        """Per model, steering and effect (``{model}-{steering}.{effect}.*``): the largest rack force
+        peak-to-peak and the largest Wh-weighted rim acceleration of the released wheel, with their speeds."""
         ok = df[df["status"] == "ok"]
         out = {}
-        for (model, effect), g in ok.groupby(["model", "effect"]):
+        for (model, steering, effect), g in ok.groupby(["model", "steering", "effect"]):
+            key = f"{model}-{steering}.{effect}"
             if "rack_force_pp_N" in g and g["rack_force_pp_N"].notna().any():
                 i = g["rack_force_pp_N"].idxmax()
-                out[f"{model}.{effect}.rack_force_pp_max_N"] = float(g.loc[i, "rack_force_pp_N"])
-                out[f"{model}.{effect}.rack_force_pp_max_speed_kmh"] = float(g.loc[i, "speed_kmh"])
-            if model == CAR and "sw_rim_Wh_rms_mps2" in g and g["sw_rim_Wh_rms_mps2"].notna().any():
-                out[f"{model}.{effect}.sw_rim_Wh_rms_max_mps2"] = float(np.nanmax(g["sw_rim_Wh_rms_mps2"]))
+                out[f"{key}.rack_force_pp_max_N"] = float(g.loc[i, "rack_force_pp_N"])
+                out[f"{key}.rack_force_pp_max_speed_kmh"] = float(g.loc[i, "speed_kmh"])
+            if steering == "free" and "sw_rim_Wh_rms_mps2" in g and g["sw_rim_Wh_rms_mps2"].notna().any():
+                i = g["sw_rim_Wh_rms_mps2"].idxmax()
+                out[f"{key}.sw_rim_Wh_rms_max_mps2"] = float(g.loc[i, "sw_rim_Wh_rms_mps2"])
+                out[f"{key}.sw_rim_Wh_rms_max_speed_kmh"] = float(g.loc[i, "speed_kmh"])
         return out
