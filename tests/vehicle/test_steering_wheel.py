@@ -30,3 +30,18 @@ def test_twin_rack_force_is_the_nonlinear_cars_with_the_wheel_held():
     assert car.get("status", "ok") == "ok"
     assert car["rack_force_h1_N"] > 10.0
     assert twin["rack_force_h1_N"] == pytest.approx(car["rack_force_h1_N"], rel=0.05)
+
+
+@pytest.mark.slow
+def test_released_wheel_twin_is_the_nonlinear_cars():
+    """Radial runout at 80 km/h with the steering wheel released: the twin's first-order steering-wheel
+    acceleration and rack force (eq. 3.1 on its rack motion) within 10 % of the nonlinear car's."""
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    from nu_exudyn.params.tyre import load_tyre
+    from nu_exudyn.rigs.steering_wheel import car_point, twin_rows
+    nu = named_nonuniformity("runout", load_tyre("radial_vehicle"), None)
+    car = car_point("radial_vehicle", nu, 80.0, "free")
+    twin = twin_rows("radial_vehicle", nu, [80.0], "free")[0]
+    assert car.get("status", "ok") == "ok", car.get("error")
+    for k in ("sw_acc_h1_radps2", "rack_force_h1_N"):
+        assert twin[k] == pytest.approx(car[k], rel=0.10), k

@@ -29,7 +29,7 @@ def steering_wheel(df, study, summary):
     a_w.set_xlabel("forward speed V [km/h]")
     for ax in (a_f, a_w):
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=6, ncol=3, loc="best")
+            ax.legend(fontsize=7, ncol=2, loc="best")
         ax.set_ylim(bottom=0)
     failed_note(a_w, df)
     fig.suptitle(textwrap.fill(f"{study.title} ({study.figure})", 90))
