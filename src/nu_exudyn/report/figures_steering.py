@@ -64,8 +64,9 @@ def steering_caption(ok, summary) -> list[str]:
                 f"{e} {shake[e]:.3g} m/s2 at {at.get(e, float('nan')):.0f} km/h"
                 f" (rack {force.get(e, float('nan')):.3g} N pp)" for e in ranked))
     if any(k.startswith(f"{CAR}-free.conicity") or k.startswith(f"{CAR}-free.ply_steer") for k in summary):
-        parts.append("a constant offset (conicity, ply-steer) pulls (a mean rack force, see the table) but does "
-                     "not shake the wheel")
+        parts.append("a constant offset (conicity, ply-steer) pulls but does not shake the wheel: released, the "
+                     "wheel turns until the rack force vanishes (delta_sw_mean_rad, yaw_rate_mean_radps in the "
+                     "table); held, the pull is a mean rack force")
     return parts
 
 

@@ -111,6 +111,13 @@ def car_point(tyre, nonuniformity, speed_kmh: float, steering: str = "free", cas
     st = steady_point(rig)
     out = st.scalars(ORDERS)
     out["Fy_periodicity_error"] = periodicity_error(st.blocks["Fy"], FORCE_FLOOR_N)
+    # the pull of an offset: released, the wheel turns until the rack force vanishes (a mean steering-
+    # wheel angle and a yaw rate, the car drifting); held, it is a mean rack force
+    res = st.result
+    start, end = st.window_rad
+    window = (res["phi"] >= start) & (res["phi"] <= end)
+    out["delta_sw_mean_rad"] = float(np.mean(res["delta_sw_rad"][window]))
+    out["yaw_rate_mean_radps"] = float(np.mean(res["yaw_rate_radps"][window]))
     wheel_hz = rig.V / rig.law.re0_m / (2 * math.pi)
     out.update(hand_arm({n: out[f"sw_acc_h{n}_radps2"] for n in ORDERS}, wheel_hz))
     out.update({"model": "full_vehicle", "steering": steering, "wheel_frequency_Hz": wheel_hz,

@@ -21,7 +21,8 @@ TWIN, CAR = "full_vehicle_twin", "full_vehicle"
 #: the nonlinear car's speeds (full form): below, in and above the steering wheel's own mode's order-1 band
 CAR_SPEEDS_KMH = (40.0, 80.0, 120.0)
 LEAD = ("model", "effect", "speed_kmh", "steering", "rack_force_pp_N", "rack_force_h1_N", "sw_acc_pp_radps2",
-        "sw_acc_h1_radps2", "sw_rim_rms_mps2", "sw_rim_Wh_rms_mps2", "rack_force_mean_N", "Fy_h1_N")
+        "sw_acc_h1_radps2", "sw_rim_rms_mps2", "sw_rim_Wh_rms_mps2", "rack_force_mean_N", "delta_sw_mean_rad",
+        "yaw_rate_mean_radps", "Fy_h1_N")
 
 
 def is_lateral(nonuniformity) -> bool:
