@@ -130,3 +130,18 @@ def test_no_lateral_nonuniformity_no_hub_lfv_and_the_mirror_tyre_mirrors_it():
     assert abs(lfv_l) > 20.0
     assert abs(none) < 0.01 * abs(lfv_l)
     assert abs(lfv_r + lfv_l) < 0.03 * abs(lfv_l)
+
+
+def test_the_mirror_tyre_on_the_front_right_mirrors_the_car_at_every_instant():
+    """Reduced form of the two slow tests above: the symmetric car with a conicity and an LFV on the front
+    left, and with the mirror-image tyre (same conicity, LFV phase -p - pi) on the front right, over the
+    first 0.25 s: hub Fy, rack force and lateral acceleration are mirrored sample by sample (the car's
+    mirror symmetry holds in the transient too)."""
+    from nu_exudyn.models.effects.lateral_force_variation import LateralForceVariation
+    p = 0.4
+    left = _straight("fl", (Conicity(150.0), LateralForceVariation.of_pp({1: 60.0}, {1: p})), t_end=0.25)
+    right = _straight("fr", (Conicity(150.0), LateralForceVariation.of_pp({1: 60.0}, {1: -p - np.pi})), t_end=0.25)
+    assert np.ptp(left["hub_Fy_N"]) > 30.0
+    for k in ("hub_Fy_N", "rack_force_N", "ay_mps2"):
+        scale = float(np.max(np.abs(left[k])))
+        assert float(np.max(np.abs(left[k] + right[k]))) < 1e-3 * scale, k
