@@ -26,7 +26,7 @@ def test_twin_rack_force_is_the_nonlinear_cars_with_the_wheel_held():
     from nu_exudyn.rigs.steering_wheel import car_point, twin_rows
     nu = named_nonuniformity("runout", load_tyre("radial_vehicle"), None)
     car = car_point("radial_vehicle", nu, 80.0, "held")
-    twin = twin_rows("radial_vehicle", nu, [80.0])[0]
+    twin = twin_rows("radial_vehicle", nu, [80.0], "held")[0]
     assert car.get("status", "ok") == "ok"
     assert car["rack_force_h1_N"] > 10.0
     assert twin["rack_force_h1_N"] == pytest.approx(car["rack_force_h1_N"], rel=0.05)
