@@ -10,6 +10,7 @@ import pandas as pd
 from ..studies.kinds import kind_of
 from .figures_beat import FIGURES as BEAT_FIGURES
 from .figures_lateral import FIGURES as LATERAL_FIGURES
+from .figures_steering import FIGURES as STEERING_FIGURES
 from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
 from .figures_models import FIGURES as MODEL_FIGURES
 from .figures_production import FIGURES as PRODUCTION_FIGURES
@@ -129,6 +130,7 @@ FIGURES = {name: a4(draw) for name, draw in {
 FIGURES.update(LATERAL_FIGURES)   # already wrapped in a4
 FIGURES.update(PRODUCTION_FIGURES)
 FIGURES.update(BEAT_FIGURES)
+FIGURES.update(STEERING_FIGURES)
 
 
 def study_figure(df, study, summary):

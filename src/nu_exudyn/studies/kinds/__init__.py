@@ -13,13 +13,14 @@ from .kc import KC
 from .manoeuvre import Manoeuvre
 from .production_batch import ProductionBatch
 from .tyre_beat import TyreBeat
+from .steering_wheel import SteeringWheel
 from .tyre_models import FixedAxleTyreModels
 from .variants import ThesisVariants
 
 KINDS: dict[str, StudyKind] = {k.name: k for k in (
     FixedAxleSweep(), FrfRunout(), FrfAxleHeight(), FixedAxleTyreModels(), KC(), Chapter5(), Ch5Accelerations(),
     VehicleCampbell(), Conclusions(), Manoeuvre(), FixedAxleLateral(), ThesisVariants(),
-    ProductionBatch(), TyreBeat())}
+    ProductionBatch(), TyreBeat(), SteeringWheel())}
 
 
 def kind_of(study) -> StudyKind:
