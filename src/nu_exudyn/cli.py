@@ -144,6 +144,39 @@ def cmd_diagnose(args) -> int:
     return run(args)
 
 
+def _montecarlo_args(p):
+    p.add_argument("spec", type=Path, help="population file (see vehicle/production/example_population.toml)")
+    p.add_argument("--n", type=_jobs, default=None, help="tyres drawn (default: the file's population.n)")
+    p.add_argument("--seed", type=int, default=None, help="seed of the draw (default: the file's population.seed)")
+    p.add_argument("--scheduler", type=_scheduler, default=None, metavar="tcp://HOST:PORT",
+                   help="draw and judge the chunks on this dask.distributed scheduler (the same result)")
+    p.add_argument("--out", type=Path, default=Path("reports") / "montecarlo",
+                   help="output folder: population.parquet, shares.csv, summary.json (default: reports/montecarlo)")
+
+
+def cmd_montecarlo(args) -> int:
+    from .pipeline.executor import DaskBackend, map_points
+    from .production.montecarlo import ChunkFailed, run, write_outputs
+    from .production.spec import load_spec
+    spec = load_spec(args.spec).with_run(args.n, args.seed)
+    jobs = DaskBackend(args.scheduler) if args.scheduler else 1
+    try:
+        table, shares, facts = run(spec, lambda fn, chunks: map_points(fn, chunks, jobs))
+    except ChunkFailed as exc:
+        print(f"nu-report: montecarlo: {exc}; nothing written", file=sys.stderr)
+        return EXIT_STUDY_FAILED
+    finally:
+        if hasattr(jobs, "close"):
+            jobs.close()
+    facts["backend"] = args.scheduler or "local"
+    write_outputs(args.out, table, shares, facts)
+    for r in shares.itertuples():
+        print(f"{r.quantity:32s} {r.share:8.4f}  [{r.ci_low:.4f}, {r.ci_high:.4f}]  ({r.count} of {r.of})")
+    print(f"montecarlo: {spec.n} tyres in {facts['population_s']:.2f} s (+ {facts['plant_build_s']:.1f} s unit "
+          f"responses), written to {args.out}")
+    return EXIT_OK
+
+
 @dataclass(frozen=True)
 class Command:
     name: str
@@ -160,6 +193,8 @@ COMMANDS = [
             _report_options, cmd_nightly),
     Command("diagnose", "measured uniformity data in: what the simulation gets wrong, the cause, the gain",
             _diagnose_args, cmd_diagnose),
+    Command("montecarlo", "a drawn population of tyres: shares over the factory and customer limits, with intervals",
+            _montecarlo_args, cmd_montecarlo),
 ]
 
 

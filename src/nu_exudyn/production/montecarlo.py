@@ -39,7 +39,7 @@ from ..vehicle.linear_car import OUTPUTS
 from .spec import CAUSES, CUSTOMER_KEYS, PopulationSpec
 
 CI_LEVEL = 0.95
-RFV_POINTS = 360                  # per revolution for the composite RFV (orders <= 4: sampling error < 0.04 %)
+RFV_POINTS = 360                  # per revolution for the composite RFV (orders <= 4: its peaks within 0.1 %)
 _STEMS = list(OUTPUTS)
 _SI_UNIT = {"runout": "m", "stiffness": "N_per_m", "unbalance": "kgm"}
 
@@ -141,9 +141,7 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
     F = p @ plant.factory_G.T                                   # (tyre, order)
     for i, k in enumerate(plant.orders):
         cols[f"rfv_h{k}_N"] = np.abs(F[:, i])
-    phi = np.arange(RFV_POINTS) * 2 * math.pi / RFV_POINTS
-    signal = np.imag(F @ np.exp(1j * np.outer(plant.orders, phi)))
-    cols["rfv_pp_N"] = np.ptp(signal, axis=1)
+    cols["rfv_pp_N"] = _peak_to_peak(F, plant.orders)
     Y = np.abs(p @ plant.U).reshape((size,) + plant.shape)      # (tyre, speed, order, output)
     worst = Y.max(axis=(1, 2))
     for i, key in enumerate(plant.outputs):
@@ -158,6 +156,16 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
         shakes |= over
     cols["scrapped"], cols["shakes"] = scrap, shakes
     return {"table": pd.DataFrame(cols)}
+
+
+def _peak_to_peak(F, orders) -> np.ndarray:
+    """Peak-to-peak of sum_k Im(F_k e^{i k phi}) per tyre: 2 |F| for one order, else sampled over a
+    revolution (Re F sin + Im F cos: one real matrix product)."""
+    if len(orders) == 1:
+        return 2 * np.abs(F[:, 0])
+    kphi = np.outer(orders, np.arange(RFV_POINTS) * 2 * math.pi / RFV_POINTS)
+    signal = np.hstack([F.real, F.imag]) @ np.vstack([np.sin(kphi), np.cos(kphi)])
+    return signal.max(axis=1) - signal.min(axis=1)
 
 
 def _metric(key: str) -> str:
