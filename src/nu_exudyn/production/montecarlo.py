@@ -134,7 +134,7 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
     _, start, size = chunks(spec)[index]
     amp, ang = draw(spec, index, size)
     p = phasors(spec, amp, ang)
-    cols = {"tyre": np.arange(start, start + size), "chunk": np.full(size, index)}
+    cols = {"tyre_index": np.arange(start, start + size), "chunk": np.full(size, index)}
     for j, (stem, unit) in enumerate(_columns(spec)):
         cols[f"{stem}_{unit}"] = amp[:, j]
         cols[f"{stem}_phase_rad"] = ang[:, j]
@@ -145,14 +145,14 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
     Y = np.abs(p @ plant.U).reshape((size,) + plant.shape)      # (tyre, speed, order, output)
     worst = Y.max(axis=(1, 2))
     for i, key in enumerate(plant.outputs):
-        cols[_metric(key)] = worst[:, i]
+        cols[metric_column(key)] = worst[:, i]
     scrap = np.zeros(size, bool)
     for key, lim in spec.factory_limits.items():
         cols[f"factory_over_{key}"] = over = cols[key] > lim
         scrap |= over
     shakes = np.zeros(size, bool)
     for key, lim in spec.customer_limits.items():
-        cols[f"customer_over_{key}"] = over = cols[_metric(key)] > lim
+        cols[f"customer_over_{key}"] = over = cols[metric_column(key)] > lim
         shakes |= over
     cols["scrapped"], cols["shakes"] = scrap, shakes
     return {"table": pd.DataFrame(cols)}
@@ -168,8 +168,11 @@ def _peak_to_peak(F, orders) -> np.ndarray:
     return signal.max(axis=1) - signal.min(axis=1)
 
 
-def _metric(key: str) -> str:
-    """The table column of a customer limit key: hub_Fz_N -> hub_Fz_max_N (largest order amplitude)."""
+def metric_column(key: str) -> str:
+    """The table column a limit key judges: a factory key is its column, a customer key its largest order
+    amplitude (hub_Fz_N -> hub_Fz_max_N)."""
+    if key not in CUSTOMER_KEYS:
+        return key
     unit = CUSTOMER_KEYS[key][1]
     return f"{key[:-len(unit) - 1]}_max_{unit}"
 

@@ -8,6 +8,7 @@ from ..studies.kinds import kind_of
 from .columns import axes, curves, label_of, linear_pairs, unit_of
 from .figures_lateral import lateral_caption
 from .figures_manoeuvres import manoeuvre_caption
+from .figures_montecarlo import montecarlo_caption
 from .figures_chapter5 import chapter5_note
 from .figures_vehicle import campbell_caption, conclusions_caption
 from .plotting import floored, phase_label
@@ -16,7 +17,7 @@ PREFERRED = ("Fx_pp_N", "Fz_pp_N")
 MAX_CURVES = 4                          # beyond this a caption summarises instead of listing each curve
 #: the captions a study kind names (``StudyKind.caption``): tables that are not a curve over speed
 CAPTIONS = {"vehicle_campbell": campbell_caption, "conclusions": conclusions_caption, "manoeuvre": manoeuvre_caption,
-            "fixed_axle_lateral": lateral_caption}
+            "fixed_axle_lateral": lateral_caption, "production_montecarlo": montecarlo_caption}
 PACEJKA_NOTE = ("the dash-dotted curve is Pacejka's linear model as the thesis describes it (p. 51): the linearised "
                 "equation plus the rolling resistance Fr = Fr0 + Ar (Fz - Fz0) of Table C.1 slowing the wheel; the "
                 "thesis prints no equation for it, so this is a reconstruction")

@@ -11,6 +11,7 @@ from ..studies.kinds import kind_of
 from .figures_lateral import FIGURES as LATERAL_FIGURES
 from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
 from .figures_models import FIGURES as MODEL_FIGURES
+from .figures_montecarlo import FIGURES as MONTECARLO_FIGURES
 from .figures_vehicle import FIGURES as VEHICLE_FIGURES
 from .figures_variants import FIGURES as VARIANT_FIGURES
 from .plotting import (LINEAR, NONLINEAR, a4, failed_note as _failed_note, figure, floored, mark_below_floor,
@@ -125,6 +126,7 @@ FIGURES = {name: a4(draw) for name, draw in {
     "fixed_axle_sweep": fixed_axle_sweep, "frf_axle_height": frf_axle_height, "frf_runout": frf_runout,
     **MODEL_FIGURES, **VEHICLE_FIGURES, **MANOEUVRE_FIGURES, **VARIANT_FIGURES}.items()}
 FIGURES.update(LATERAL_FIGURES)   # already wrapped in a4
+FIGURES.update(MONTECARLO_FIGURES)
 
 
 def study_figure(df, study, summary):

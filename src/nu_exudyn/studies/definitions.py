@@ -152,6 +152,10 @@ STUDIES = {s.name: s for s in [
           title="Variant runs: what changes a number that differs from the thesis (cheap models)",
           kind="thesis_variants", tyre="radial_vehicle",
           nonuniformity_names=("runout", "stiffness", "harmonic", "re_variation")),
+    Study(name="production-montecarlo",
+          figure="beyond the thesis: its first research question (factory 6 km/h against customer 80-120 km/h)",
+          title="A synthetic population: shares over the factory RFV limit and the customer vibration limit",
+          kind="production_montecarlo", tyre="radial_vehicle"),
 ]}
 
 STUDIES.update({name: Study(name=name, figure=figure, title=title, kind="manoeuvre", tyre="radial_vehicle")

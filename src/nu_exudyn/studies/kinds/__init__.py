@@ -11,12 +11,13 @@ from .frf_axle_height import FrfAxleHeight
 from .frf_runout import FrfRunout
 from .kc import KC
 from .manoeuvre import Manoeuvre
+from .production_montecarlo import ProductionMonteCarlo
 from .tyre_models import FixedAxleTyreModels
 from .variants import ThesisVariants
 
 KINDS: dict[str, StudyKind] = {k.name: k for k in (
     FixedAxleSweep(), FrfRunout(), FrfAxleHeight(), FixedAxleTyreModels(), KC(), Chapter5(), Ch5Accelerations(),
-    VehicleCampbell(), Conclusions(), Manoeuvre(), FixedAxleLateral(), ThesisVariants())}
+    VehicleCampbell(), Conclusions(), Manoeuvre(), FixedAxleLateral(), ThesisVariants(), ProductionMonteCarlo())}
 
 
 def kind_of(study) -> StudyKind:
