@@ -95,13 +95,13 @@ def montecarlo_caption(df, summary) -> list[str]:
     speeds = summary.get("customer_kmh", [])
 
     def limits(d):
-        return ", ".join(f"{_LABELS.get(k, k).split(' [')[0]} {v:g}" for k, v in (d or {}).items())
+        return ", ".join(f"{k} = {v:g}" for k, v in (d or {}).items())
     parts = [f"{summary.get('tyres', len(df))} tyres drawn from {summary.get('spec_file', 'the spec')}"
              + (" (a SYNTHETIC population, not measured tyres)" if summary.get("synthetic") else ""),
-             f"factory limits at {summary.get('factory_kmh', 6):g} km/h: {limits(summary.get('factory_limits'))} N; "
+             f"factory limits at {summary.get('factory_kmh', 6):g} km/h: {limits(summary.get('factory_limits'))}; "
              f"customer limits on the largest order amplitude at "
              f"{min(speeds, default=0):g}-{max(speeds, default=0):g} km/h: "
-             f"{limits(summary.get('customer_limits'))} (N, m/s^2; {summary.get('limits_source') or 'no source given'})",
+             f"{limits(summary.get('customer_limits'))} ({summary.get('limits_source') or 'no source given'})",
              f"scrapped {pct('scrapped')}, would shake {pct('shakes')} ({summary.get('ci', '')} intervals)",
              f"scrapped but fine {pct('scrapped_but_fine')}, passed but shakes {pct('passed_but_shakes')}; the "
              f"factory scraps {pct('caught_of_shaking')} of the tyres that would shake"]
