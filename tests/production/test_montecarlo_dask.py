@@ -1,5 +1,7 @@
 """``nu-report montecarlo --scheduler`` on a LocalCluster gives the local population exactly: the chunks
-are drawn from their own seeds, so where they run does not matter (in-process cluster, one worker thread)."""
+are drawn from their own seeds, so where they run does not matter (in-process cluster, one worker thread).
+The scheduler's HTTP server takes a free port (":0"): with no dashboard address it binds 8787, and another
+cluster on the machine there fails the start (its warning is an error under the test settings)."""
 import distributed
 import pandas as pd
 
@@ -35,7 +37,7 @@ def test_montecarlo_on_a_scheduler_equals_the_local_run(tmp_path):
     spec.write_text(SPEC)
     common = ["montecarlo", str(spec), "--n", "2000", "--seed", "5"]
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:
         assert main(common + ["--scheduler", cluster.scheduler_address, "--out", str(tmp_path / "remote")]) == 0
     assert main(common + ["--out", str(tmp_path / "local")]) == 0
     remote = pd.read_parquet(tmp_path / "remote" / "population.parquet")

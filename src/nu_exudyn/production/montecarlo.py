@@ -39,6 +39,7 @@ from ..vehicle.linear_car import OUTPUTS
 from .spec import CAUSES, CUSTOMER_KEYS, PopulationSpec
 
 CI_LEVEL = 0.95
+_Z95 = float(stats.norm.ppf(0.5 + CI_LEVEL / 2))
 RFV_POINTS = 360                  # per revolution for the composite RFV (orders <= 4: its peaks within 0.1 %)
 _STEMS = list(OUTPUTS)
 _SI_UNIT = {"runout": "m", "stiffness": "N_per_m", "unbalance": "kgm"}
@@ -84,6 +85,16 @@ def chunks(spec: PopulationSpec) -> list:
     return [(i, start, min(spec.chunk, spec.n - start)) for i, start in enumerate(range(0, spec.n, spec.chunk))]
 
 
+def combine(coef, rows) -> np.ndarray:
+    """coef @ rows as a sum of rows in a fixed order: a BLAS product's summation order depends on its
+    threads and blocking, so a worker with other BLAS threads would differ in the last bits; this does
+    not (equal on the same numpy build and CPU, wherever the chunk runs)."""
+    out = np.zeros((coef.shape[0], rows.shape[1]), np.result_type(coef, rows))
+    for j in range(rows.shape[0]):
+        out += coef[:, j, None] * rows[j]
+    return out
+
+
 def _amplitudes(var, z) -> np.ndarray:
     q = stats.norm.sf(z)           # upper tail: amplitude = F^-1(1 - q) = isf(q), exact in the far tail
     d, p = var.distribution, var.params
@@ -100,7 +111,7 @@ def draw(spec: PopulationSpec, index: int, size: int) -> tuple:
     """(amplitudes, angles [rad]) (tyre, variable) of chunk ``index``, from its own seed only."""
     rng = np.random.default_rng(np.random.SeedSequence(spec.seed, spawn_key=(index,)))
     L = np.linalg.cholesky(spec.correlation)
-    z = rng.standard_normal((size, len(spec.variables))) @ L.T
+    z = combine(rng.standard_normal((size, len(spec.variables))), L.T)
     amp = np.column_stack([_amplitudes(v, z[:, j]) for j, v in enumerate(spec.variables)])
     ang = np.zeros_like(amp)
     for j, v in enumerate(spec.variables):
@@ -138,11 +149,11 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
     for j, (stem, unit) in enumerate(_columns(spec)):
         cols[f"{stem}_{unit}"] = amp[:, j]
         cols[f"{stem}_phase_rad"] = ang[:, j]
-    F = p @ plant.factory_G.T                                   # (tyre, order)
+    F = combine(p, plant.factory_G.T)                           # (tyre, order)
     for i, k in enumerate(plant.orders):
         cols[f"rfv_h{k}_N"] = np.abs(F[:, i])
     cols["rfv_pp_N"] = _peak_to_peak(F, plant.orders)
-    Y = np.abs(p @ plant.U).reshape((size,) + plant.shape)      # (tyre, speed, order, output)
+    Y = np.abs(combine(p, plant.U)).reshape((size,) + plant.shape)      # (tyre, speed, order, output)
     worst = Y.max(axis=(1, 2))
     for i, key in enumerate(plant.outputs):
         cols[metric_column(key)] = worst[:, i]
@@ -160,11 +171,11 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
 
 def _peak_to_peak(F, orders) -> np.ndarray:
     """Peak-to-peak of sum_k Im(F_k e^{i k phi}) per tyre: 2 |F| for one order, else sampled over a
-    revolution (Re F sin + Im F cos: one real matrix product)."""
+    revolution (Re F sin + Im F cos)."""
     if len(orders) == 1:
         return 2 * np.abs(F[:, 0])
     kphi = np.outer(orders, np.arange(RFV_POINTS) * 2 * math.pi / RFV_POINTS)
-    signal = np.hstack([F.real, F.imag]) @ np.vstack([np.sin(kphi), np.cos(kphi)])
+    signal = combine(np.hstack([F.real, F.imag]), np.vstack([np.sin(kphi), np.cos(kphi)]))
     return signal.max(axis=1) - signal.min(axis=1)
 
 
@@ -181,7 +192,7 @@ def wilson(k, n, level: float = CI_LEVEL) -> tuple:
     """Wilson score interval (low, high) of a binomial share k/n (module docstring)."""
     if n <= 0:
         return math.nan, math.nan
-    z = stats.norm.ppf(0.5 + level / 2)
+    z = _Z95 if level == CI_LEVEL else float(stats.norm.ppf(0.5 + level / 2))
     p = k / n
     centre = (p + z * z / (2 * n)) / (1 + z * z / n)
     half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
