@@ -13,6 +13,7 @@ PARTS = [
     ("phase", "Phase combinations (thesis section 5.5)"),
     ("validation", "Validation manoeuvres (thesis section 3.4, App. B)"),
     ("diagnose", "Diagnosis"),
+    ("production", "From the end of the line to the customer (production)"),
     ("conclusions", "The thesis's conclusions checked (sections 5.6, 6.1)"),
     ("further", "Further studies"),
 ]
