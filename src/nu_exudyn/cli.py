@@ -144,9 +144,15 @@ def cmd_diagnose(args) -> int:
     return run(args)
 
 
+def _tyres(text):
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"--n: expected a whole number of tyres >= 1, got {text!r}")
+    return int(text)
+
+
 def _montecarlo_args(p):
     p.add_argument("spec", type=Path, help="population file (see vehicle/production/example_population.toml)")
-    p.add_argument("--n", type=_jobs, default=None, help="tyres drawn (default: the file's population.n)")
+    p.add_argument("--n", type=_tyres, default=None, help="tyres drawn (default: the file's population.n)")
     p.add_argument("--seed", type=int, default=None, help="seed of the draw (default: the file's population.seed)")
     p.add_argument("--scheduler", type=_scheduler, default=None, metavar="tcp://HOST:PORT",
                    help="draw and judge the chunks on this dask.distributed scheduler (the same result)")

@@ -198,6 +198,31 @@ def test_a_chunk_is_drawn_from_its_own_seed(tmp_path):
     assert list(a["chunk"].unique()) == [0, 1, 2] and len(a) == 2500
 
 
+def test_cli_writes_the_population_whole_or_not_at_all(tmp_path, monkeypatch, capsys):
+    """The happy path writes Parquet, shares and summary that agree with each other; a chunk that fails
+    leaves no folder at all (exit 1)."""
+    import nu_exudyn.production.montecarlo as mc
+    path = tmp_path / "s.toml"
+    path.write_text(_spec_text())
+    out = tmp_path / "ok"
+    assert main(["montecarlo", str(path), "--n", "1500", "--out", str(out)]) == 0
+    table = pd.read_parquet(out / "population.parquet")
+    shares = pd.read_csv(out / "shares.csv").set_index("quantity")
+    assert len(table) == 1500 and shares.loc["scrapped", "count"] == table["scrapped"].sum()
+    assert shares.loc["shakes", "count"] == (table["hub_Fz_max_N"] > 80.0).sum()
+    assert (out / "summary.json").is_file()
+    real = mc.evaluate_chunk
+
+    def second_fails(spec, plant, index):
+        if index == 1:
+            raise RuntimeError("disk on fire")
+        return real(spec, plant, index)
+    monkeypatch.setattr(mc, "evaluate_chunk", second_fails)
+    bad = tmp_path / "bad"
+    assert main(["montecarlo", str(path), "--n", "1500", "--out", str(bad)]) == 1
+    assert "disk on fire" in capsys.readouterr().err and not bad.exists()
+
+
 @pytest.mark.parametrize("k,n", [(0, 20), (3, 40), (50, 100), (999, 1000)])
 def test_wilson_interval_matches_scipy(k, n):
     ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")
@@ -214,6 +239,8 @@ def test_wilson_interval_matches_scipy(k, n):
      "draw.stiffness.h1.angle_relative_to"),
     (lambda s: s.replace("hub_Fz_N = 80.0", "hub_Fz_N = -1.0"), "limits.customer.hub_Fz_N"),
     (lambda s: s.replace("[100.0]", "[100.0, 0.0]"), "speeds.customer_kmh"),
+    (lambda s: "synthetic = 1\n" + s, "synthetic"),
+    (lambda s: s.replace('distribution = "lognormal"', 'distribution = "weibull"'), "draw.runout.h1.distribution"),
 ])
 def test_bad_spec_exits_2_naming_file_and_key(tmp_path, capsys, edit, key):
     path = tmp_path / "bad.toml"

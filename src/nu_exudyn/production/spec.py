@@ -230,6 +230,11 @@ def load_spec(path) -> PopulationSpec:
     customer_kmh = take_number_list(path, "speeds.customer_kmh", speeds["customer_kmh"])
     if min(customer_kmh) <= 0:
         raise InputError(path, "speeds.customer_kmh", f"speeds must be > 0 (the wheel rolls), got {min(customer_kmh)!r}")
+    if not isinstance(raw.get("synthetic", False), bool):
+        raise InputError(path, "synthetic", f"expected true or false, got {raw['synthetic']!r}")
+    for key, value in (("description", raw.get("description", "")), ("limits.customer.source", customer.get("source", ""))):
+        if not isinstance(value, str):
+            raise InputError(path, key, f"expected a text, got {value!r}")
     return PopulationSpec(
         source=str(path), tyre=_text(path, "population.tyre", pop["tyre"]),
         case=_text(path, "population.case", pop.get("case", "unloaded"), ("unloaded", "loaded")),
