@@ -223,6 +223,17 @@ def test_cli_writes_the_population_whole_or_not_at_all(tmp_path, monkeypatch, ca
     assert "disk on fire" in capsys.readouterr().err and not bad.exists()
 
 
+def test_composite_rfv_is_the_dense_peak_to_peak():
+    """The sampled-then-refined peak-to-peak of a four-order series equals a 200 000-point sampling."""
+    from nu_exudyn.production.montecarlo import _peak_to_peak
+    rng = np.random.default_rng(4)
+    F = rng.normal(size=(50, 4)) + 1j * rng.normal(size=(50, 4))
+    F[:, 1:] *= rng.uniform(0.2, 1.5, size=(50, 3))
+    phi = np.linspace(0, 2 * math.pi, 200_000, endpoint=False)
+    dense = np.imag(F @ np.exp(1j * np.outer((1, 2, 3, 4), phi)))
+    np.testing.assert_allclose(_peak_to_peak(F, (1, 2, 3, 4)), np.ptp(dense, axis=1), rtol=1e-8)
+
+
 @pytest.mark.parametrize("k,n", [(0, 20), (3, 40), (50, 100), (999, 1000)])
 def test_wilson_interval_matches_scipy(k, n):
     ci = stats.binomtest(k, n).proportion_ci(confidence_level=0.95, method="wilson")

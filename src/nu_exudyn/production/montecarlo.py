@@ -40,7 +40,8 @@ from .spec import CAUSES, CUSTOMER_KEYS, PopulationSpec
 
 CI_LEVEL = 0.95
 _Z95 = float(stats.norm.ppf(0.5 + CI_LEVEL / 2))
-RFV_POINTS = 360                  # per revolution for the composite RFV (orders <= 4: its peaks within 0.1 %)
+RFV_POINTS = 72                   # samples per revolution of the composite RFV before its peaks are refined
+NEWTON_STEPS = 3
 _STEMS = list(OUTPUTS)
 _SI_UNIT = {"runout": "m", "stiffness": "N_per_m", "unbalance": "kgm"}
 
@@ -90,8 +91,10 @@ def combine(coef, rows) -> np.ndarray:
     threads and blocking, so a worker with other BLAS threads would differ in the last bits; this does
     not (equal on the same numpy build and CPU, wherever the chunk runs)."""
     out = np.zeros((coef.shape[0], rows.shape[1]), np.result_type(coef, rows))
+    term = np.empty_like(out)
     for j in range(rows.shape[0]):
-        out += coef[:, j, None] * rows[j]
+        np.multiply(coef[:, j, None], rows[j], out=term)
+        out += term
     return out
 
 
@@ -170,13 +173,30 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
 
 
 def _peak_to_peak(F, orders) -> np.ndarray:
-    """Peak-to-peak of sum_k Im(F_k e^{i k phi}) per tyre: 2 |F| for one order, else sampled over a
-    revolution (Re F sin + Im F cos)."""
+    """Peak-to-peak of f(phi) = sum_k Im(F_k e^{i k phi}) per tyre: 2 |F| for one order; else f sampled
+    every 360/RFV_POINTS degrees and each tyre's extremes refined by Newton steps on f' (the series is
+    known exactly, so the refined peaks are exact to round-off)."""
     if len(orders) == 1:
         return 2 * np.abs(F[:, 0])
-    kphi = np.outer(orders, np.arange(RFV_POINTS) * 2 * math.pi / RFV_POINTS)
-    signal = combine(np.hstack([F.real, F.imag]), np.vstack([np.sin(kphi), np.cos(kphi)]))
-    return signal.max(axis=1) - signal.min(axis=1)
+    k = np.asarray(orders, float)
+    a, b = F.real, F.imag                          # f = sum a_k sin(k phi) + b_k cos(k phi)
+    grid = np.arange(RFV_POINTS) * 2 * math.pi / RFV_POINTS
+    kphi = np.outer(k, grid)
+    signal = combine(np.hstack([a, b]), np.vstack([np.sin(kphi), np.cos(kphi)]))
+    rows = np.arange(len(F))
+
+    def refined(idx, sign):
+        phi = grid[idx]
+        best = signal[rows, idx]
+        for _ in range(NEWTON_STEPS):
+            s, c = np.sin(np.outer(phi, k)), np.cos(np.outer(phi, k))
+            d1 = (k * (a * c - b * s)).sum(axis=1)
+            d2 = -(k * k * (a * s + b * c)).sum(axis=1)
+            ok = sign * d2 < 0                                   # a maximum of sign * f
+            phi = np.where(ok, phi - d1 / np.where(ok, d2, 1.0), phi)
+        value = (a * np.sin(np.outer(phi, k)) + b * np.cos(np.outer(phi, k))).sum(axis=1)
+        return np.where(sign * value > sign * best, value, best)
+    return refined(signal.argmax(axis=1), 1.0) - refined(signal.argmin(axis=1), -1.0)
 
 
 def metric_column(key: str) -> str:
