@@ -12,9 +12,9 @@ _LABELS = {"rfv_pp_N": "factory RFV peak-to-peak [N]", "rfv_h1_N": "factory RFV 
            "hub_Fz_N": "hub Fz, largest order [N]", "hub_Fx_N": "hub Fx, largest order [N]",
            "hub_Fy_N": "hub Fy, largest order [N]"}
 _SHOWN = ("scrapped", "shakes", "scrapped_but_fine", "passed_but_shakes", "caught_of_shaking", "shaking_of_scrapped")
-_SHARE_LABELS = {"scrapped": "scrapped (factory)", "shakes": "would shake (customer)",
-                 "scrapped_but_fine": "scrapped but fine", "passed_but_shakes": "passed but shakes",
-                 "caught_of_shaking": "of the shaking: scrapped", "shaking_of_scrapped": "of the scrapped: shake"}
+_SHARE_LABELS = {"scrapped": "scrapped", "shakes": "would shake",
+                 "scrapped_but_fine": "scrapped, fine", "passed_but_shakes": "passed, shakes",
+                 "caught_of_shaking": "shaking: scrapped", "shaking_of_scrapped": "scrapped: shake"}
 
 
 def _hist(ax, df, limits, title):
@@ -59,15 +59,35 @@ def _shares(ax, summary, n):
     ax.barh(y, share, color=["C1" if "scrapped" in r["quantity"] else "C4" for r in rows], alpha=0.6)
     ax.errorbar(share, y, xerr=err, fmt="none", color="k", capsize=2, lw=0.8)
     for yi, s, r in zip(y, share, rows):
-        ax.text(r["ci_high"] * 100, yi, f"  {s:.2f} [{r['ci_low'] * 100:.2f}, {r['ci_high'] * 100:.2f}]",
-                va="center", fontsize=7)
+        ax.text(r["ci_high"] * 100, yi, f" {s:.1f}", va="center", fontsize=7)
     ax.set_yticks(y)
     ax.set_yticklabels([_SHARE_LABELS[r["quantity"]] for r in rows])
     ax.invert_yaxis()
     if rows:
-        ax.set_xlim(0, min(100.0, 2.2 * float(np.nanmax(share + err[1]))))
+        ax.set_xlim(0, min(100.0, 1.25 * float(np.nanmax(share + err[1]))))
     ax.set_xlabel(f"share [%], {summary.get('ci', '95 % interval')}")
     ax.set_title(f"{n} tyres" + (" (synthetic population)" if summary.get("synthetic") else ""))
+
+
+def _confusion(ax, summary):
+    """The 2 x 2 table a quality engineer forwards: factory verdict against the customer's, each cell's
+    share with its interval."""
+    s = {r["quantity"]: r for r in summary.get("shares", [])}
+
+    def cell(q):
+        r = s.get(q)
+        return "n/a" if r is None else f"{r['share']:.2%}\n[{r['ci_low']:.2%}, {r['ci_high']:.2%}]"
+    ax.axis("off")
+    table = ax.table(cellText=[[cell("scrapped_and_shakes"), cell("scrapped_but_fine")],
+                               [cell("passed_but_shakes"), cell("passed_and_fine")]],
+                     rowLabels=["scrapped", "passed"], colLabels=["would shake", "fine"],
+                     cellLoc="center", loc="center", bbox=[0.16, 0.05, 0.84, 0.8])
+    table.auto_set_font_size(False)
+    table.set_fontsize(7.0)
+    for (r, c), cell_ in table.get_celld().items():
+        if (r, c) in ((1, 1), (2, 0)):          # the two wrong verdicts
+            cell_.set_facecolor("#fde0c5" if (r, c) == (1, 1) else "#e4d7f0")
+    ax.set_title("factory (rows) against customer (columns)")
 
 
 def population(df, study, summary):
@@ -82,7 +102,8 @@ def population(df, study, summary):
     _hist(fig.add_subplot(gs[0, 1]), ok, f_lim, f"factory, {summary.get('factory_kmh', 6):g} km/h (fixed axle)")
     for i, (key, lim) in enumerate(c_lim.items()):
         _hist(fig.add_subplot(gs[1 + i // 2, i % 2]), ok, {key: lim}, f"customer, {band} (car twin)")
-    _shares(fig.add_subplot(gs[-1, :]), summary, len(ok))
+    _confusion(fig.add_subplot(gs[-1, 0]), summary)
+    _shares(fig.add_subplot(gs[-1, 1]), summary, len(ok))
     return fig
 
 
