@@ -146,6 +146,19 @@ def test_matrix_product_equals_the_twin_run_per_tyre(tmp_path):
             assert row[f"{key}_max_{unit}"] == pytest.approx(worst, rel=1e-6)
 
 
+@pytest.mark.parametrize("runout_mm", [0.5, 30.0])
+def test_lift_off_is_the_twins_own_flag(tmp_path, runout_mm):
+    """A tyre whose contact-force swing exceeds the static load is flagged as the twin flags it."""
+    path = tmp_path / "s.toml"
+    path.write_text(_spec_text().replace('distribution = "lognormal"\nmedian_mm = 0.1\nsigma_ln = 0.5',
+                                         f'distribution = "constant"\nvalue_mm = {runout_mm}')
+                    .replace("scale_N_per_m = 1000.0", "scale_N_per_m = 1.0"))
+    table, _, facts = run(load_spec(path).with_run(5, 0))
+    twin = car_order_response(load_tyre(TYRE), Nonuniformity.first_harmonic_runout(runout_mm * 1e-3), (100.0,))
+    assert list(table["lift_off"]) == [bool(twin["lift_off"].iloc[0])] * 5
+    assert facts["lift_off_tyres"] == (5 if runout_mm > 10 else 0)
+
+
 def _spec_text(extra_draw="", correlation=""):
     return f"""
 [population]

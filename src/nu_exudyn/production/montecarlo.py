@@ -57,8 +57,9 @@ class Plant:
     factory_G: np.ndarray      # (order, term) complex: factory Fz per unit p_j (0 off the term's order)
     U: np.ndarray              # (term, speed * order * output) complex: customer outputs per unit p_j
     shape: tuple               # (speed, order, output) of U's columns
-    outputs: tuple             # customer limit keys in U's output order
+    outputs: tuple             # customer limit keys in U's output order (then the contact force)
     wheel_hz: tuple            # per customer speed
+    static_Fz_N: float         # the non-uniform tyre's static load: a dynamic part above it lifts the tyre off
     build_s: float
 
 
@@ -73,12 +74,12 @@ def build_plant(spec: PopulationSpec) -> Plant:
     G = np.zeros((len(orders), len(spec.terms)), complex)
     for j, (c, k) in enumerate(spec.terms):
         G[orders.index(k), j] = pl.unit[(c, k)][0, 1]            # channel Fz
-    U, wheel_hz, _ = unit_responses(tyre, spec.terms, tuple(spec.customer_kmh), orders, spec.case)
+    U, wheel_hz, static = unit_responses(tyre, spec.terms, tuple(spec.customer_kmh), orders, spec.case)
     keys = tuple(CUSTOMER_KEYS)
-    U = U[:, :, [_STEMS.index(CUSTOMER_KEYS[k][0]) for k in keys], :]
+    U = U[:, :, [_STEMS.index(CUSTOMER_KEYS[k][0]) for k in keys] + [_STEMS.index("contact_Fz")], :]
     shape = U.shape[:3]
     return Plant(orders, G, np.moveaxis(U, -1, 0).reshape(len(spec.terms), -1), shape, keys,
-                 tuple(float(f) for f in wheel_hz), time.perf_counter() - t0)
+                 tuple(float(f) for f in wheel_hz), float(static), time.perf_counter() - t0)
 
 
 def chunks(spec: PopulationSpec) -> list:
@@ -160,6 +161,9 @@ def evaluate_chunk(spec: PopulationSpec, plant: Plant, index: int) -> dict:
     worst = Y.max(axis=(1, 2))
     for i, key in enumerate(plant.outputs):
         cols[metric_column(key)] = worst[:, i]
+    # the orders' contact-force amplitudes summed bound its swing: beyond the static load the tyre would
+    # leave the road and the linear twin no longer describes that tyre (flagged, not clipped)
+    cols["lift_off"] = Y[..., -1].sum(axis=2).max(axis=1) >= plant.static_Fz_N
     scrap = np.zeros(size, bool)
     for key, lim in spec.factory_limits.items():
         cols[f"factory_over_{key}"] = over = cols[key] > lim
@@ -292,6 +296,7 @@ def run(spec: PopulationSpec, mapper=None, plant: Plant | None = None) -> tuple:
              "factory_model": "linearised single-point fixed axle (diagnose.causes.plant)",
              "customer_model": f"full car twin (rigs.full_vehicle_twin, case {spec.case}), non-uniform tyre "
                                "front left; largest order amplitude over the customer speeds",
+             "lift_off_tyres": int(table["lift_off"].sum()), "static_Fz_N": plant.static_Fz_N,
              "plant_build_s": plant.build_s, "population_s": wall,
              "tyres_per_s": spec.n / wall if wall > 0 else math.inf}
     return table, share_rows, facts

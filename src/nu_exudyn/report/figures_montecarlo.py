@@ -126,6 +126,10 @@ def montecarlo_caption(df, summary) -> list[str]:
              f"scrapped {pct('scrapped')}, would shake {pct('shakes')} ({summary.get('ci', '')} intervals)",
              f"scrapped but fine {pct('scrapped_but_fine')}, passed but shakes {pct('passed_but_shakes')}; the "
              f"factory scraps {pct('caught_of_shaking')} of the tyres that would shake"]
+    lift = summary.get("lift_off_tyres", 0)
+    parts.append(f"{lift} tyre(s) would lift off the road at a customer speed (the linear twin does not describe "
+                 "them; they count as shaking)" if lift else "no tyre's contact force swings past its static load "
+                 "(the linear twin holds for every tyre)")
     return parts
 
 

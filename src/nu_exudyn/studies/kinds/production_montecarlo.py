@@ -58,6 +58,7 @@ class ProductionMonteCarlo(StudyKind):
                "factory_limits": {k: float(v) for k, v in spec.factory_limits.items()},
                "customer_limits": {k: float(v) for k, v in spec.customer_limits.items()},
                "limits_source": spec.limits_source, "ci": "Wilson score, 95 %",
+               "lift_off_tyres": int(df["lift_off"].astype(bool).sum()),
                "shares": [{"quantity": r.quantity, "description": r.description, "count": int(r.count),
                            "of": int(r.of), "share": float(r.share), "ci_low": float(r.ci_low),
                            "ci_high": float(r.ci_high)} for r in rows.itertuples()]}
