@@ -150,10 +150,16 @@ def _tyres(text):
     return int(text)
 
 
+def _seed(text):
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"--seed: expected a whole number >= 0, got {text!r}")
+    return int(text)
+
+
 def _montecarlo_args(p):
     p.add_argument("spec", type=Path, help="population file (see vehicle/production/example_population.toml)")
     p.add_argument("--n", type=_tyres, default=None, help="tyres drawn (default: the file's population.n)")
-    p.add_argument("--seed", type=int, default=None, help="seed of the draw (default: the file's population.seed)")
+    p.add_argument("--seed", type=_seed, default=None, help="seed of the draw (default: the file's population.seed)")
     p.add_argument("--scheduler", type=_scheduler, default=None, metavar="tcp://HOST:PORT",
                    help="draw and judge the chunks on this dask.distributed scheduler (the same result)")
     p.add_argument("--out", type=Path, default=Path("reports") / "montecarlo",
