@@ -152,6 +152,49 @@ def _batch_args(p):
 def cmd_batch(args) -> int:
     from .production.batch_cli import run
     return run(args)
+def _tyres(text):
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"--n: expected a whole number of tyres >= 1, got {text!r}")
+    return int(text)
+
+
+def _seed(text):
+    if not text.isdigit():
+        raise argparse.ArgumentTypeError(f"--seed: expected a whole number >= 0, got {text!r}")
+    return int(text)
+
+
+def _montecarlo_args(p):
+    p.add_argument("spec", type=Path, help="population file (see vehicle/production/example_population.toml)")
+    p.add_argument("--n", type=_tyres, default=None, help="tyres drawn (default: the file's population.n)")
+    p.add_argument("--seed", type=_seed, default=None, help="seed of the draw (default: the file's population.seed)")
+    p.add_argument("--scheduler", type=_scheduler, default=None, metavar="tcp://HOST:PORT",
+                   help="draw and judge the chunks on this dask.distributed scheduler (the same result)")
+    p.add_argument("--out", type=Path, default=Path("reports") / "montecarlo",
+                   help="output folder: population.parquet, shares.csv, summary.json (default: reports/montecarlo)")
+
+
+def cmd_montecarlo(args) -> int:
+    from .pipeline.executor import DaskBackend, map_points
+    from .production.montecarlo import ChunkFailed, run, write_outputs
+    from .production.spec import load_spec
+    spec = load_spec(args.spec).with_run(args.n, args.seed)
+    jobs = DaskBackend(args.scheduler) if args.scheduler else 1
+    try:
+        table, shares, facts = run(spec, lambda fn, chunks: map_points(fn, chunks, jobs))
+    except ChunkFailed as exc:
+        print(f"nu-report: montecarlo: {exc}; nothing written", file=sys.stderr)
+        return EXIT_STUDY_FAILED
+    finally:
+        if hasattr(jobs, "close"):
+            jobs.close()
+    facts["backend"] = args.scheduler or "local"
+    write_outputs(args.out, table, shares, facts)
+    for r in shares.itertuples():
+        print(f"{r.quantity:32s} {r.share:8.4f}  [{r.ci_low:.4f}, {r.ci_high:.4f}]  ({r.count} of {r.of})")
+    print(f"montecarlo: {spec.n} tyres in {facts['population_s']:.2f} s (+ {facts['plant_build_s']:.1f} s unit "
+          f"responses), written to {args.out}")
+    return EXIT_OK
 
 
 @dataclass(frozen=True)
@@ -172,6 +215,8 @@ COMMANDS = [
             _diagnose_args, cmd_diagnose),
     Command("batch", "end-of-line records in: predicted vibration at 80-120 km/h, factory and customer verdicts, "
             "match mounting", _batch_args, cmd_batch),
+    Command("montecarlo", "a drawn population of tyres: shares over the factory and customer limits, with intervals",
+            _montecarlo_args, cmd_montecarlo),
 ]
 
 

@@ -11,6 +11,7 @@ from .figures_lateral import lateral_caption
 from .figures_steering import steering_caption
 from .figures_manoeuvres import manoeuvre_caption
 from .figures_production import production_caption
+from .figures_montecarlo import montecarlo_caption
 from .figures_chapter5 import chapter5_note
 from .figures_vehicle import campbell_caption, conclusions_caption
 from .plotting import floored, phase_label
@@ -20,7 +21,7 @@ MAX_CURVES = 4                          # beyond this a caption summarises inste
 #: the captions a study kind names (``StudyKind.caption``): tables that are not a curve over speed
 CAPTIONS = {"vehicle_campbell": campbell_caption, "conclusions": conclusions_caption, "manoeuvre": manoeuvre_caption,
             "fixed_axle_lateral": lateral_caption, "production_batch": production_caption,
-            "tyre_beat": beat_caption, "steering_wheel": steering_caption}
+            "tyre_beat": beat_caption, "steering_wheel": steering_caption, "production_montecarlo": montecarlo_caption}
 PACEJKA_NOTE = ("the dash-dotted curve is Pacejka's linear model as the thesis describes it (p. 51): the linearised "
                 "equation plus the rolling resistance Fr = Fr0 + Ar (Fz - Fz0) of Table C.1 slowing the wheel; the "
                 "thesis prints no equation for it, so this is a reconstruction")

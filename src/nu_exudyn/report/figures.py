@@ -14,6 +14,7 @@ from .figures_steering import FIGURES as STEERING_FIGURES
 from .figures_manoeuvres import FIGURES as MANOEUVRE_FIGURES
 from .figures_models import FIGURES as MODEL_FIGURES
 from .figures_production import FIGURES as PRODUCTION_FIGURES
+from .figures_montecarlo import FIGURES as MONTECARLO_FIGURES
 from .figures_vehicle import FIGURES as VEHICLE_FIGURES
 from .figures_variants import FIGURES as VARIANT_FIGURES
 from .plotting import (LINEAR, NONLINEAR, a4, failed_note as _failed_note, figure, floored, mark_below_floor,
@@ -131,6 +132,7 @@ FIGURES.update(LATERAL_FIGURES)   # already wrapped in a4
 FIGURES.update(PRODUCTION_FIGURES)
 FIGURES.update(BEAT_FIGURES)
 FIGURES.update(STEERING_FIGURES)
+FIGURES.update(MONTECARLO_FIGURES)
 
 
 def study_figure(df, study, summary):

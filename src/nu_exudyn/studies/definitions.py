@@ -170,6 +170,10 @@ STUDIES = {s.name: s for s in [
                  "customer) and section 5.5 (combining non-uniformities to scrap fewer tyres)",
           title="A SYNTHETIC end-of-line batch through the car twin: factory against customer verdicts, match mounting",
           kind="production-batch", tyre="radial_vehicle"),
+    Study(name="production-montecarlo",
+          figure="beyond the thesis: its first research question (factory 6 km/h against customer 80-120 km/h)",
+          title="A synthetic population: shares over the factory RFV limit and the customer vibration limit",
+          kind="production_montecarlo", tyre="radial_vehicle"),
 ]}
 
 STUDIES.update({name: Study(name=name, figure=figure, title=title, kind="manoeuvre", tyre="radial_vehicle")

@@ -14,13 +14,14 @@ from .manoeuvre import Manoeuvre
 from .production_batch import ProductionBatch
 from .tyre_beat import TyreBeat
 from .steering_wheel import SteeringWheel
+from .production_montecarlo import ProductionMonteCarlo
 from .tyre_models import FixedAxleTyreModels
 from .variants import ThesisVariants
 
 KINDS: dict[str, StudyKind] = {k.name: k for k in (
     FixedAxleSweep(), FrfRunout(), FrfAxleHeight(), FixedAxleTyreModels(), KC(), Chapter5(), Ch5Accelerations(),
     VehicleCampbell(), Conclusions(), Manoeuvre(), FixedAxleLateral(), ThesisVariants(),
-    ProductionBatch(), TyreBeat(), SteeringWheel())}
+    ProductionBatch(), TyreBeat(), SteeringWheel(), ProductionMonteCarlo())}
 
 
 def kind_of(study) -> StudyKind:
