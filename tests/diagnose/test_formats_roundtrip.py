@@ -121,7 +121,7 @@ def test_cli_prints_what_it_did_not_use(tmp_path, capsys, monkeypatch):
     # the fit and the report are stood in for: this is about what the CLI says of the input
     import types
     from nu_exudyn.diagnose import cli, diagnosis, report
-    summary = {"cause": "none", "wall_s": 0.0}
+    summary = {"cause": "none", "verdict": "none", "gain": {"residual_reduction": 0.0}, "wall_s": 0.0}
     monkeypatch.setattr(diagnosis, "diagnose", lambda data, tyre: types.SimpleNamespace(summary=summary))
     monkeypatch.setattr(report, "write_outputs", lambda d, out: {"diagnosis.json": "j", "diagnosis.html": "h"})
     path = write(tmp_path / "ts.csv", time_series_lines(lead=(359.904,), extra=("temp_C", 21.5)))

@@ -33,9 +33,10 @@ def add_subcommand(subparsers):
 
 
 def run(args) -> int:
-    """Read and validate the file, then dispatch by its format: a time series goes through the fixed-axle
-    diagnosis with Exudyn confirmation (diagnosis.py), an HSU table and end-of-line records through the
-    order-harmonic diagnosis (hsu_diagnosis.py, eol_diagnosis.py)."""
+    """Read and validate the file, then dispatch by its format: a time series is reduced to its order
+    harmonics and goes through the order-harmonic diagnosis with an Exudyn re-simulation (diagnosis.py),
+    an HSU table and end-of-line records through the same diagnosis without it (hsu_diagnosis.py) and
+    the end-of-line split (eol_diagnosis.py)."""
     from .formats import EOLFile, HSUTable, input_notes, read_data
     try:
         data = read_data(args.data, args.tyre)          # every format validated before any fit
@@ -54,13 +55,14 @@ def run(args) -> int:
             gain = f"{len(s['tyres'])} tyres, " + "; ".join(
                 f"{k}: " + ", ".join(f"{v} {n}" for v, n in c.items()) for k, c in s["verdict_counts"].items())
         else:
-            from .diagnosis import diagnose
-            from .report import write_outputs
-            d = diagnose(args.data, args.tyre)
-            paths = write_outputs(d, args.out)
+            from . import diagnosis, report
+            d = diagnosis.diagnose(data, args.tyre)
+            paths = report.write_outputs(d, args.out)
             s = d.summary
-            gain = "baseline explains the data" if s["cause"] == "none" else \
-                f"held-out Fx residual -{100 * s['gain']['fx_residual_reduction']:.0f} % (Exudyn)"
+            ex = s["gain"].get("exudyn", {})
+            gain = f"residual -{100 * s['gain']['residual_reduction']:.0f} % (linear model), {s['verdict']}"
+            if ex.get("status") == "ok" and s["cause"] != "none":
+                gain += f"; Fx residual -{100 * ex['fx_residual_reduction']:.0f} % re-simulated in Exudyn"
     except InputError as exc:
         print(f"nu-report: error: {exc}", file=sys.stderr)
         return EXIT_USAGE

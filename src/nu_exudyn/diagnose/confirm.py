@@ -1,12 +1,16 @@
-"""Confirmation on the nonlinear model: re-simulate a fitted non-uniformity in the Exudyn fixed-axle rig.
+"""Confirmation on the nonlinear model: re-simulate a fitted non-uniformity in the Exudyn fixed-axle rig
+(what a time series allows and a table does not: a time signal to compare a simulation with).
 
 Comparing with measured phasors needs phases against the absolute rotation angle phi (phi = 0 where
 the measured ``angle_deg`` is 0), so the rig's one periodic steady state (:mod:`..rigs.steady`) runs
 with revolutions aligned to multiples of 2 pi of phi.
 """
+import math
+
 import numpy as np
 
 from ..models.contact import ContactLaw
+from ..models.nonuniformity import Nonuniformity
 from ..rigs import fixed_axle as fa
 from ..rigs.steady import steady_point, with_rule
 
@@ -32,3 +36,44 @@ def confirm(law: ContactLaw, Iw: float, speeds_kmh, orders) -> dict:
     ph = np.stack([np.stack([r["Fx"], r["Fz"]], axis=-1) for r in runs])
     return {"phasors": ph, "periodicity_error": max(r["periodicity_error"] for r in runs),
             "converged": all(r["converged"] for r in runs), "steps": sum(r["steps"] for r in runs)}
+
+
+def fit_nonuniformity(f, label: str = "") -> Nonuniformity:
+    """The non-uniformity of a fitted single-point model (diagnose.causes.Fit): every term's effect."""
+    from .causes import unit_nonuniformity
+    return Nonuniformity(tuple(e for (c, n), p in zip(f.terms, f.p)
+                               for e in unit_nonuniformity(c, n, complex(p)).effects), label)
+
+
+def rms_per_channel(measured: np.ndarray, model: np.ndarray) -> dict:
+    """rms over the revolution of the periodic residual, mean over speeds, per channel [N]:
+    sqrt(mean_speeds sum_n |X_meas - X_model|^2 / 2); arrays (speed, order, channel)."""
+    d = np.abs(measured - model) ** 2
+    return {ch: float(math.sqrt(np.mean(np.sum(d[:, :, c], axis=1) / 2))) for c, ch in enumerate(("Fx", "Fz"))}
+
+
+def confirm_gain(params, base, ext, obs) -> dict:
+    """Baseline and extended fits (diagnose.causes.Fit, single point) re-simulated in the Exudyn fixed-axle
+    rig at the measured speeds: their residuals against the measured harmonics and the reduction.
+    A rigid-ring fit is not re-simulated (its reduced form fits one frequency, not a full ring)."""
+    if ext.body != "single_point":
+        return {"status": "not run", "reason": "the extended model is on the rigid ring; the fit gives its vertical "
+                "frequency only, not the ring's masses and sidewalls the rig needs"}
+    Iw = params.Iw_nonuniformity_kgm2
+    sims = {}
+    for name, f in (("baseline", base), ("extended", ext)):
+        if f is base and name == "extended":          # cause none: the extended model is the baseline
+            sims[name] = sims["baseline"]
+            continue
+        sims[name] = confirm(ContactLaw(params, fit_nonuniformity(f, name)), Iw, obs.speeds_kmh, obs.orders)
+    rms = {k: rms_per_channel(obs.values, s["phasors"]) for k, s in sims.items()}
+
+    def red(ch):
+        b = rms["baseline"][ch]
+        return 0.0 if b == 0 else 1.0 - rms["extended"][ch] / b
+    return {"status": "ok", "verified_by": "exudyn", "baseline_rms_N": rms["baseline"],
+            "extended_rms_N": rms["extended"], "fx_residual_reduction": red("Fx"),
+            "fz_residual_reduction": red("Fz"),
+            "periodicity_error": max(s["periodicity_error"] for s in sims.values()),
+            "converged": all(s["converged"] for s in sims.values()),
+            "phasors": {k: s["phasors"] for k, s in sims.items()}}

@@ -1,118 +1,43 @@
-"""The diagnosis of one measured file: baseline, candidates, cause, gain confirmed in Exudyn.
+"""The diagnosis of a fixed-axle time series (``speed_kmh,angle_deg,Fx_N,Fz_N``): each speed's block
+reduced to its order harmonics with phases, then diagnosed like an HSU table with phases (Fx is TFV,
+Fz is RFV) by the one cause catalogue and selection (:mod:`.causes`, :mod:`.selection`, through
+:func:`.hsu_diagnosis.diagnose_orders`): the rigid ring, rival verdicts, 95 % intervals, the prediction.
+
+What the time series adds over a table is kept: phases at every order, orders 1-4 (:data:`.data.ORDERS`),
+the sensor noise the harmonic series leaves (the phasors' standard errors, reported), and the mean
+forces per speed (the mean Fz against the tyre's nominal load: the axle is set for Fz0 on the sheet's
+loaded radius, so a mean off Fz0 says the real tyre's loaded radius or CFz differ from its sheet; the
+in-plane model's mean Fx is zero). The harmonics are the synchronous average of all whole revolutions
+of a speed (a least-squares Fourier series in the angle, :func:`.data.harmonics_of`).
 
 Returns plain data (a JSON-able summary plus arrays for the report); writes nothing.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 import time
 
 import numpy as np
 
-from ..models.contact import ContactLaw
-from ..models.effects import fitted_effects
 from ..params.tyre import load_tyre
-from .causes import RUNOUT, Observations, fit as fit_causes, plant
-from .confirm import confirm
+from .causes import CHANNELS, Observations
+from .confirm import confirm_gain
 from .data import harmonics_of, load_measurement
-from .fit import baseline_model, match_low_speed_radial_force, responses
-from .judge import PRACTICAL_FRACTION, RULES, choose, evaluate, held_out_split, rms_residual
+from .hsu_diagnosis import diagnose_orders
 
-CHANNELS = ("Fx", "Fz")
-NOISE_MULTIPLE = 3.0       # a residual counts as "above noise" beyond this many phasor standard errors
+MEAN_LOAD_NOTE = 0.05      # a mean Fz this far off Fz0 is stated (the axle height is set for Fz0)
 
 
 @dataclass
 class Diagnosis:
     summary: dict            # what diagnosis.json holds
-    speeds_kmh: np.ndarray
-    orders: tuple
-    test: tuple              # held-out speed indices
-    measured: dict           # channel -> (speed, order) complex
-    baseline: np.ndarray     # (speed, order, channel) complex, Exudyn
-    extended: np.ndarray     # (speed, order, channel) complex, Exudyn
-    noise: dict              # channel -> (speed,) phasor standard error [N]
+    arrays: dict             # what the figures take (report.orders_figure)
+    notes: tuple = field(default_factory=tuple)   # what reading left out (formats.input_notes)
 
 
-def _phasor_table(speeds, orders, measured, model, noise):
-    rows = []
-    for i, v in enumerate(speeds):
-        for j, n in enumerate(orders):
-            for c, ch in enumerate(CHANNELS):
-                m, p = measured[ch][i, j], model[i, j, c]
-                d = m - p
-                rows.append({"speed_kmh": float(v), "order": n, "channel": ch,
-                             "measured_N": abs(m), "measured_phase_rad": float(np.angle(m)),
-                             "model_N": abs(p), "model_phase_rad": float(np.angle(p)),
-                             "residual_N": abs(d), "residual_phase_rad": float(np.angle(d)),
-                             "above_noise": bool(abs(d) > NOISE_MULTIPLE * noise[ch][i])})
-    return rows
-
-
-def _growth_exponent(speeds, resid, noise):
-    """Slope of log|residual| against log V over the speeds where it is above noise (None if < 2)."""
-    ok = resid > NOISE_MULTIPLE * noise
-    if ok.sum() < 2:
-        return None
-    return float(np.polyfit(np.log(speeds[ok]), np.log(resid[ok]), 1)[0])
-
-
-# (amplitude key, phase key, label, unit, scale): runout first, then every fitted effect's own
-_SHOWN = (("rc_m", "rc_phase_rad", "rc", "mm", 1e3),) + tuple(c.fit_basis.keys + c.fit_basis.shown
-                                                             for c in fitted_effects())
-
-
-def _fmt_params(p: dict) -> str:
-    return ", ".join(f"{label} = {p[a] * scale:.3g} {unit} at {p[ph]:.2f} rad"
-                     for a, ph, label, unit, scale in _SHOWN if a in p)
-
-
-def _n(x: float) -> str:
-    return "< 0.01 N" if x < 0.01 else f"{x:.3g} N"
-
-
-def _discrepancy(speeds, measured, base, noise, base_params, chosen, gain):
-    lo, hi = 0, len(speeds) - 1
-    words = [f"Baseline (all radial force variation taken as runout, {_fmt_params(base_params)} "
-             f"from the {speeds[lo]:g} km/h Fz):"]
-    for c, ch in enumerate(CHANNELS):
-        r = np.abs(measured[ch][:, 0] - base[:, 0, c])
-        p = _growth_exponent(speeds, r, noise[ch])
-        growth = f", growing about as V^{p:.1f}" if p is not None and r[hi] > r[lo] else ""
-        words.append(f"first-harmonic {ch} predicted {_n(abs(base[hi, 0, c]))} at {speeds[hi]:g} km/h "
-                     f"where {_n(abs(measured[ch][hi, 0]))} is measured; residual "
-                     f"{_n(r[lo])} at {speeds[lo]:g} km/h and {_n(r[hi])} at {speeds[hi]:g} km/h{growth}.")
-    hi_res = [(abs(measured[ch][i, j] - base[i, j, c]), ch, j + 1, speeds[i])
-              for c, ch in enumerate(CHANNELS) for i in range(len(speeds)) for j in range(1, base.shape[1])]
-    if hi_res:
-        r, ch, n, v = max(hi_res)
-        words.append(f"Higher orders: largest residual {_n(r)} ({ch} order {n} at {v:g} km/h).")
-    if chosen is None:
-        words.append("No extension earns its place on the held-out speeds at practical size: cause none.")
-    else:
-        words.append(f"Cause: {chosen.name} ({_fmt_params(chosen.model.params())}); held-out Fx residual "
-                     f"{_n(gain['baseline_Fx_N'])} -> {_n(gain['extended_Fx_N'])} "
-                     f"({100 * gain['fx_residual_reduction']:.0f} % lower, re-simulated in Exudyn).")
-    return " ".join(words)
-
-
-def _confidence(params, harm, train, chosen) -> dict:
-    """95 % intervals of the first-harmonic parameters (the same unweighted least squares as
-    fit.fit_first_harmonic on the training speeds, through diagnose.causes: covariance scaled by the
-    residual) and the fixed-axle prediction at customer speed with that covariance carried through."""
-    from .predict import predict_fixed_axle
-    idx = list(train)
-    vals = np.stack([harm.Fx[idx, :1], harm.Fz[idx, :1]], axis=-1)
-    obs = Observations(harm.speeds_kmh[idx], (1,), vals, np.ones(vals.shape, bool), True)
-    law = ContactLaw(params)
-    Iw = params.Iw_nonuniformity_kgm2
-    terms = [(RUNOUT, 1)] + [(e, 1) for e in (chosen.effects if chosen is not None else ())]
-    f = fit_causes(obs, plant(law, Iw, obs.speeds_kmh, (1,), tuple({c for c, _ in terms})), terms)
-    ci = {k: [x if np.isfinite(x) else None for x in v] for k, v in f.intervals().items()}
-    pred = predict_fixed_axle(f, law, Iw, (1,))
-    pred.pop("phasors")
-    for ch in CHANNELS:
-        for key in ("sd_N", "high_N"):
-            pred[ch][key] = [[x if np.isfinite(x) else None for x in r] for r in pred[ch][key]]
-    return {"ci95": ci, "prediction": pred}
+def observations(harm) -> Observations:
+    """The harmonics of every speed as observations with phases, all present (unit weights like an HSU
+    table: model-form error, not the sensor noise, dominates a real tyre's residual)."""
+    vals = np.stack([harm.Fx, harm.Fz], axis=-1)
+    return Observations(harm.speeds_kmh, harm.orders, vals, np.ones(vals.shape, bool), True)
 
 
 def _lateral(harm) -> dict:
@@ -125,67 +50,56 @@ def _lateral(harm) -> dict:
             "why": "the in-plane tyre has no lateral force"}
 
 
-def _reduction(base: float, ext: float) -> float:
-    return 0.0 if base == 0 else 1.0 - ext / base
+def _means(harm, Fz0_N: float) -> dict:
+    mz = harm.mean_Fz_N
+    removed = bool(np.all(np.abs(mz) < 0.5 * Fz0_N))
+    out = {"speeds_kmh": harm.speeds_kmh.tolist(), "Fx_N": harm.mean_Fx_N.tolist(), "Fz_N": mz.tolist(),
+           "Fz0_N": Fz0_N, "mean_removed": removed}
+    if not removed:
+        out["Fz_over_Fz0"] = (mz / Fz0_N).tolist()
+    return out
 
 
-def diagnose(data_path, tyre="bias_ply") -> Diagnosis:
-    """Read, fit, judge and confirm; raises InputError for bad input before any simulation."""
+def _mean_note(means: dict) -> list:
+    if means["mean_removed"]:
+        return ["The file has its mean removed: the mean load says nothing here."]
+    off = np.array(means["Fz_over_Fz0"]) - 1.0
+    if np.max(np.abs(off)) <= MEAN_LOAD_NOTE:
+        return []
+    return [f"Mean Fz is {100 * np.mean(off):+.1f} % off the nominal load Fz0 = {means['Fz0_N']:g} N (the axle is "
+            "set for Fz0 on the sheet's loaded radius): the real tyre's loaded radius or CFz differ from its sheet."]
+
+
+def diagnose(data, tyre="bias_ply", exudyn: bool = True) -> Diagnosis:
+    """Read (a path, or a ``data.Measurement`` already read), reduce to harmonics, diagnose; raises
+    InputError for bad input before any fit. ``exudyn``: re-simulate the baseline and the extended model
+    in the Exudyn fixed-axle rig (``gain["exudyn"]``, the nonlinear check of the linear gain)."""
+    from .formats import input_notes
     t0 = time.time()
-    params = load_tyre(tyre)
-    meas = load_measurement(data_path, params.Fz0_N)
+    params = tyre if hasattr(tyre, "CFz_N_per_m") else load_tyre(tyre)
+    meas = data if hasattr(data, "records") else load_measurement(data, params.Fz0_N)
     harm = harmonics_of(meas)
-    speeds, orders = harm.speeds_kmh, harm.orders
-    measured = {"Fx": harm.Fx, "Fz": harm.Fz}
-    noise = {ch: harm.phasor_error(ch) for ch in CHANNELS}
-    Iw = params.Iw_nonuniformity_kgm2
-    resp = responses(ContactLaw(params), Iw, speeds, orders)
-    base = baseline_model(harm.Fz, params.CFz_N_per_m)
-    train, test = held_out_split(len(speeds))
-    threshold = PRACTICAL_FRACTION * abs(harm.Fz[0, 0])
-    cands = evaluate(base, resp, measured, train, test, threshold)
-    chosen = choose(cands)
-    extended = base
-    if chosen is not None:
-        extended = match_low_speed_radial_force(chosen.model, lambda nu: ContactLaw(params, nu), harm.Fz[0],
-                                                speeds[0], params.axle_height_m, params.CFz_N_per_m)
-
-    sim_base = confirm(ContactLaw(params, base.nonuniformity("baseline")), Iw, speeds, orders)
-    sim_ext = sim_base if chosen is None else \
-        confirm(ContactLaw(params, extended.nonuniformity(chosen.name)), Iw, speeds, orders)
-    held = list(test)
-    rms_base = rms_residual(measured, sim_base["phasors"][held], test)
-    rms_ext = rms_residual(measured, sim_ext["phasors"][held], test)
-    gain = {"fx_residual_reduction": 0.0 if chosen is None else _reduction(rms_base["Fx"], rms_ext["Fx"]),
-            "fz_residual_reduction": 0.0 if chosen is None else _reduction(rms_base["Fz"], rms_ext["Fz"]),
-            "baseline_Fx_N": rms_base["Fx"], "extended_Fx_N": rms_ext["Fx"], "verified_by": "exudyn",
-            "on": "held-out speeds, orders " + ", ".join(map(str, orders))}
-    summary = {
-        "cause": "none" if chosen is None else chosen.name,
-        "tyre": params.name, "tyre_file": params.source_file, "data_file": meas.source,
-        "speeds_kmh": speeds.tolist(), "train_speeds_kmh": speeds[list(train)].tolist(),
-        "held_out_speeds_kmh": speeds[held].tolist(), "orders": list(orders),
-        "revolutions_per_speed": [r.n_rev for r in meas.records],
-        "baseline": {"params": base.params(), "rms_residual_N": rms_base,
-                     "rms_residual_linear_N": rms_residual(measured, base.phasors(resp, test), test),
-                     "assumption": "every harmonic of the lowest-speed Fz is runout: rc_n = Fz_n / CFz"},
-        "extended": {"name": "baseline" if chosen is None else chosen.name, "params": extended.params(),
-                     "rms_residual_N": rms_ext,
-                     "rms_residual_linear_N": rms_residual(measured, extended.phasors(resp, test), test)},
-        "candidates": [c.as_dict() for c in cands],
-        "gain": gain,
-        "rules": {**RULES, "practical_threshold_N": threshold,
-                  "rms_residual": "rms over the revolution of the order 1-4 residual, mean over held-out speeds"},
-        "noise_N": {"Fx": float(np.median(harm.noise_Fx_N)), "Fz": float(np.median(harm.noise_Fz_N))},
-        "exudyn": {"periodicity_error": max(sim_base["periodicity_error"], sim_ext["periodicity_error"]),
-                   "steps": sim_base["steps"] + (0 if sim_ext is sim_base else sim_ext["steps"])},
-        "baseline_residuals": _phasor_table(speeds, orders, measured, sim_base["phasors"], noise),
-        "extended_residuals": _phasor_table(speeds, orders, measured, sim_ext["phasors"], noise),
-        "discrepancy": _discrepancy(speeds, measured, sim_base["phasors"], noise, base.params(), chosen,
-                                    gain),
-        "confidence": _confidence(params, harm, train, chosen),
-        "not_explained": _lateral(harm),
-        "wall_s": round(time.time() - t0, 3),
-    }
-    return Diagnosis(summary=summary, speeds_kmh=speeds, orders=orders, test=test, measured=measured,
-                     baseline=sim_base["phasors"], extended=sim_ext["phasors"], noise=noise)
+    obs = observations(harm)
+    means = _means(harm, params.Fz0_N)
+    extra = {"format": "time_series", "unused_columns": list(meas.unused_columns),
+             "revolutions_per_speed": [r.n_rev for r in meas.records],
+             "samples_dropped": {f"{v:g}": n for v, n in meas.dropped.items()},
+             "mean": means,
+             "noise_N": {ch: float(np.median(getattr(harm, f"noise_{ch}_N"))) for ch in CHANNELS},
+             "phasor_sd_N": {ch: harm.phasor_error(ch).tolist() for ch in CHANNELS},
+             "not_explained": _lateral(harm)}
+    summary, arrays = diagnose_orders(obs, params, meas.source, extra)
+    summary["gain"]["on"] = "every harmonic of every speed (orders " + ", ".join(map(str, obs.orders)) + ")"
+    if exudyn:
+        check = confirm_gain(params, *arrays["fits"], obs)
+        sims = check.pop("phasors", None)
+        summary["gain"]["exudyn"] = check
+        if sims is not None:
+            arrays["exudyn"] = sims
+    else:
+        summary["gain"]["exudyn"] = {"status": "not run", "reason": "diagnose(..., exudyn=False)"}
+    summary["wall_s"] = round(time.time() - t0, 3)
+    notes = _mean_note(means)
+    if notes:
+        summary["discrepancy"] += " " + " ".join(notes)
+    return Diagnosis(summary=summary, arrays=arrays, notes=tuple(input_notes(meas)))
