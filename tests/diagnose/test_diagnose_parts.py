@@ -1,5 +1,5 @@
-"""The diagnosis's parts against independent references: conventions, the unbalance phasor, the
-held-out split, the Exudyn confirmation's absolute phases, the low-speed Fz matching, the outputs."""
+"""The diagnosis's parts against independent references: conventions, the unbalance phasor, a fitted
+model's non-uniformity on the nonlinear law, the Exudyn confirmation's absolute phases, the outputs."""
 import cmath
 import json
 import subprocess
@@ -10,8 +10,9 @@ import pytest
 
 from nu_exudyn import ContactLaw, Nonuniformity
 from nu_exudyn.analysis.periodic import harmonics
-from nu_exudyn.diagnose import fit, judge, report
-from nu_exudyn.diagnose.confirm import rig_phasors
+from nu_exudyn.diagnose import report
+from nu_exudyn.diagnose.causes import RUNOUT, Fit, plant
+from nu_exudyn.diagnose.confirm import fit_nonuniformity, rig_phasors
 from nu_exudyn.diagnose.data import Measurement, SpeedRecord, harmonics_of
 from thesis_eqs import eq427_inline
 
@@ -33,53 +34,37 @@ def test_harmonic_convention_matches_analysis_periodic():
     assert h.mean_Fx_N[0] == pytest.approx(5.0)
 
 
+def _fit(terms, p):
+    return Fit(tuple(terms), "single_point", np.array(p, complex), None, np.zeros((0, 0)), (), 0.0, 0, 0)
+
+
 def test_unbalance_phasor_agrees_with_the_models_centrifugal_force(bias_ply):
     me, alpha, v = 0.012, 2.4, 90.0
-    resp = fit.responses(ContactLaw(bias_ply), bias_ply.Iw_nonuniformity_kgm2, [v], (1, 2))
-    model = fit.Model(runout=(0j, 0j), effects={"mass_unbalance": me * cmath.exp(-1j * alpha)})
-    assert model.params()["unbalance_kgm"] == pytest.approx(me)
-    assert model.params()["unbalance_phase_rad"] == pytest.approx(alpha)
+    pl = plant(ContactLaw(bias_ply), bias_ply.Iw_nonuniformity_kgm2, [v], (1,))
+    p = me * cmath.exp(-1j * alpha)          # the fit basis of the unbalance: p = m e e^{-i alpha}
+    f = _fit([("mass_unbalance", 1)], [p])
+    assert f.params()["unbalance_kgm"] == pytest.approx(me)
+    assert f.params()["unbalance_phase_rad"] == pytest.approx(alpha)
     Om = v / 3.6 / bias_ply.re0_m
     phi = np.arange(720) * 2 * np.pi / 720
     fx, fz = Nonuniformity.mass_unbalance(me, alpha).body_load(phi, Om)
-    ph = model.phasors(resp)[0, 0]
-    for c, f in enumerate((fx, fz)):
-        amp, p = harmonics(f[None, :], (1,))[1]
-        assert ph[c] == pytest.approx(amp * cmath.exp(1j * p), rel=1e-9)
+    ph = pl.unit[("mass_unbalance", 1)][0] * p
+    for c, force in enumerate((fx, fz)):
+        amp, ph_ = harmonics(force[None, :], (1,))[1]
+        assert ph[c] == pytest.approx(amp * cmath.exp(1j * ph_), rel=1e-9)
 
 
-def test_params_round_trip_through_the_nonlinear_law(bias_ply):
-    # low-speed Fz of the law with the model's Nonuniformity = linear Fz phasor (CFz rc + rho0 CFza);
+def test_fitted_model_on_the_nonlinear_law(bias_ply):
+    # low-speed Fz of the law with the fit's Nonuniformity = linear Fz phasor (CFz rc + rho0 CFza);
     # the product CFza rc falls on orders 0 and 2 only, so order 1 is exact
-    model = fit.Model(runout=(0.5e-3 * cmath.exp(0.7j), 0j),
-                      effects={"radial_stiffness_variation": 3e3 * cmath.exp(2.0j)})
-    law = ContactLaw(bias_ply, model.nonuniformity())
+    rc, cfza = 0.5e-3 * cmath.exp(0.7j), 3e3 * cmath.exp(2.0j)
+    f = _fit([(RUNOUT, 1), ("radial_stiffness_variation", 1)], [rc, cfza])
+    law = ContactLaw(bias_ply, fit_nonuniformity(f))
     phi = np.arange(720) * 2 * np.pi / 720
     fz = law.evaluate(phi, 10.0, 3.0, bias_ply.axle_height_m, 0.0)["Fz_N"]
     h = harmonics(fz[None, :], (1, 2))
-    X1 = bias_ply.CFz_N_per_m * model.runout[0] + bias_ply.rho0_m * model.effects["radial_stiffness_variation"]
+    X1 = bias_ply.CFz_N_per_m * rc + bias_ply.rho0_m * cfza
     assert h[1][0] * cmath.exp(1j * h[1][1]) == pytest.approx(X1, rel=1e-9)
-
-
-def test_low_speed_fz_matching_removes_the_product_term(bias_ply):
-    target = np.array([400 * cmath.exp(0.5j), 30 * cmath.exp(1.0j), 0, 0])
-    model = fit.Model(runout=(1.2e-3 * cmath.exp(0.3j), target[1] / bias_ply.CFz_N_per_m, 0j, 0j),
-                      effects={"radial_stiffness_variation": 2e4 * cmath.exp(1.0j)})
-    matched = fit.match_low_speed_radial_force(model, lambda nu: ContactLaw(bias_ply, nu), target, 10.0,
-                                               bias_ply.axle_height_m, bias_ply.CFz_N_per_m)
-    law = ContactLaw(bias_ply, matched.nonuniformity())
-    phi = np.arange(720) * 2 * np.pi / 720
-    h = harmonics(law.evaluate(phi, 8.5, 2.8, bias_ply.axle_height_m, 0.0)["Fz_N"][None, :], (2, 3))
-    assert abs(h[2][0] * cmath.exp(1j * h[2][1]) - target[1]) < 0.05      # N, was CFza rc / 2 = 12 N off
-    assert abs(matched.runout[1] - model.runout[1]) * bias_ply.CFz_N_per_m == pytest.approx(2e4 * 1.2e-3 / 2, rel=0.05)
-    assert matched.runout[0] == model.runout[0]
-
-
-@pytest.mark.parametrize("n", [3, 4, 5, 8, 12])
-def test_held_out_split(n):
-    train, test = judge.held_out_split(n)
-    assert sorted(train + test) == list(range(n))
-    assert 0 in train and n - 1 in test and len(train) >= 2 and len(test) >= 1
 
 
 def test_exudyn_confirmation_is_on_the_absolute_angle(bias_ply):
@@ -103,7 +88,7 @@ def _fake_diagnosis(tmp_path, name):
     from nu_exudyn.diagnose import diagnose
     from diagnose_truth import Truth, clean_run, measured_rows, write_csv
     rows = measured_rows(clean_run(Truth(runout=((1, 1e-3, 0.0),)), speeds_kmh=(10.0, 60.0, 120.0)))
-    return diagnose(write_csv(tmp_path / name, rows), "bias_ply")
+    return diagnose(write_csv(tmp_path / name, rows), "bias_ply", exudyn=False)
 
 
 def test_outputs_are_escaped_and_nothing_is_written_when_rendering_fails(tmp_path, monkeypatch):
@@ -113,22 +98,9 @@ def test_outputs_are_escaped_and_nothing_is_written_when_rendering_fails(tmp_pat
     assert "a&lt;b&gt;.csv" in html and "a<b>.csv" not in html
     assert json.loads(paths["diagnosis.json"].read_text())["cause"] == "none"
 
-    def boom(_):
+    def boom(*_):
         raise RuntimeError("render failed")
-    monkeypatch.setattr(report, "render_html", boom)
+    monkeypatch.setattr(report, "render_orders_html", boom)
     with pytest.raises(RuntimeError):
         report.write_outputs(d, tmp_path / "out2")
     assert not (tmp_path / "out2").exists()
-
-
-def test_a_candidate_with_as_many_parameters_as_data_is_refused(bias_ply):
-    # three speeds: two train (8 real values); the triple has 8 real parameters and fits exactly
-    resp = fit.responses(ContactLaw(bias_ply), bias_ply.Iw_nonuniformity_kgm2, [10.0, 80.0, 150.0], (1,))
-    rng = np.random.default_rng(0)
-    meas = {ch: 50 * (rng.standard_normal((3, 1)) + 1j * rng.standard_normal((3, 1))) for ch in ("Fx", "Fz")}
-    base = fit.baseline_model(meas["Fz"], bias_ply.CFz_N_per_m)
-    train, test = judge.held_out_split(3)
-    cands = judge.evaluate(base, resp, meas, train, test, threshold_N=1.0)
-    triple = next(c for c in cands if len(c.effects) == 3)
-    assert len(triple.effects) == 3 and triple.dof == 0
-    assert not triple.admissible and "too few training speeds" in triple.verdict
