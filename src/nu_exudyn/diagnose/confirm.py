@@ -76,4 +76,5 @@ def confirm_gain(params, base, ext, obs) -> dict:
             "fz_residual_reduction": red("Fz"),
             "periodicity_error": max(s["periodicity_error"] for s in sims.values()),
             "converged": all(s["converged"] for s in sims.values()),
+            "steps": sum(s["steps"] for k, s in sims.items() if k == "baseline" or s is not sims["baseline"]),
             "phasors": {k: s["phasors"] for k, s in sims.items()}}

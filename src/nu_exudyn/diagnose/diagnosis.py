@@ -19,7 +19,7 @@ import numpy as np
 
 from ..params.tyre import load_tyre
 from .causes import CHANNELS, Observations
-from .confirm import confirm_gain
+from .confirm import confirm_gain, rms_per_channel
 from .data import harmonics_of, load_measurement
 from .hsu_diagnosis import diagnose_orders
 
@@ -70,6 +70,10 @@ def _mean_note(means: dict) -> list:
             "set for Fz0 on the sheet's loaded radius): the real tyre's loaded radius or CFz differ from its sheet."]
 
 
+def _reduction(base: float, ext: float) -> float:
+    return 0.0 if base == 0 else 1.0 - ext / base
+
+
 def diagnose(data, tyre="bias_ply", exudyn: bool = True) -> Diagnosis:
     """Read (a path, or a ``data.Measurement`` already read), reduce to harmonics, diagnose; raises
     InputError for bad input before any fit. ``exudyn``: re-simulate the baseline and the extended model
@@ -90,14 +94,22 @@ def diagnose(data, tyre="bias_ply", exudyn: bool = True) -> Diagnosis:
              "not_explained": _lateral(harm)}
     summary, arrays = diagnose_orders(obs, params, meas.source, extra)
     summary["gain"]["on"] = "every harmonic of every speed (orders " + ", ".join(map(str, obs.orders)) + ")"
-    if exudyn:
-        check = confirm_gain(params, *arrays["fits"], obs)
-        sims = check.pop("phasors", None)
-        summary["gain"]["exudyn"] = check
-        if sims is not None:
-            arrays["exudyn"] = sims
-    else:
-        summary["gain"]["exudyn"] = {"status": "not run", "reason": "diagnose(..., exudyn=False)"}
+    base, ext = arrays["fits"]
+    lin = {k: rms_per_channel(obs.values, f.predicted) for k, f in (("baseline", base), ("extended", ext))}
+    check = confirm_gain(params, base, ext, obs) if exudyn else \
+        {"status": "not run", "reason": "diagnose(..., exudyn=False)"}
+    sims = check.pop("phasors", None)
+    if sims is not None:
+        arrays["exudyn"] = sims
+    # issue 9's keys: the Fx residual reduction, re-simulated in Exudyn where it ran
+    ok = check["status"] == "ok"
+    rms = {k: check[f"{k}_rms_N"] for k in ("baseline", "extended")} if ok else lin
+    summary["gain"].update(exudyn=check, verified_by="exudyn" if ok else "linear model",
+                           fx_residual_reduction=_reduction(rms["baseline"]["Fx"], rms["extended"]["Fx"]),
+                           fz_residual_reduction=_reduction(rms["baseline"]["Fz"], rms["extended"]["Fz"]))
+    for k in ("baseline", "extended"):
+        summary[k]["rms_residual_per_channel_N"] = rms[k]
+    summary["exudyn"] = {"steps": check.get("steps", 0), "periodicity_error": check.get("periodicity_error")}
     summary["wall_s"] = round(time.time() - t0, 3)
     notes = _mean_note(means)
     if notes:
