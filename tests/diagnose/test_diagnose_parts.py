@@ -67,6 +67,22 @@ def test_fitted_model_on_the_nonlinear_law(bias_ply):
     assert h[1][0] * cmath.exp(1j * h[1][1]) == pytest.approx(X1, rel=1e-9)
 
 
+def test_product_of_stiffness_variation_and_runout_is_not_counted_twice(bias_ply):
+    # the linear fit books CFza rc / 2 of order 2 as runout H2; the law adds the product itself: the rig's
+    # non-uniformity must give the fitted order-2 Fz (CFz rc2) on the nonlinear law, not CFz rc2 + CFza rc / 2
+    rc1, rc2, cfza = 1.2e-3 * cmath.exp(0.3j), 30.0 / bias_ply.CFz_N_per_m * cmath.exp(1.0j), 2e4 * cmath.exp(1.0j)
+    f = _fit([(RUNOUT, 1), (RUNOUT, 2), ("radial_stiffness_variation", 1)], [rc1, rc2, cfza])
+    phi = np.arange(720) * 2 * np.pi / 720
+
+    def fz2(nu):
+        fz = ContactLaw(bias_ply, nu).evaluate(phi, 8.5, 2.8, bias_ply.axle_height_m, 0.0)["Fz_N"]
+        amp, ph = harmonics(fz[None, :], (2,))[2]
+        return amp * cmath.exp(1j * ph)
+    target = bias_ply.CFz_N_per_m * rc2
+    assert abs(fz2(fit_nonuniformity(f)) - target) == pytest.approx(2e4 * 1.2e-3 / 2, rel=0.05)
+    assert abs(fz2(fit_nonuniformity(f, bias_ply.CFz_N_per_m)) - target) < 0.05       # N
+
+
 def test_exudyn_confirmation_is_on_the_absolute_angle(bias_ply):
     rc, psi, v = 0.5e-3, 0.7, 60.0
     law = ContactLaw(bias_ply, Nonuniformity.first_harmonic_runout(rc, psi))
