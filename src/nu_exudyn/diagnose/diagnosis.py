@@ -109,6 +109,10 @@ def diagnose(data, tyre="bias_ply", exudyn: bool = True) -> Diagnosis:
                            fz_residual_reduction=_reduction(rms["baseline"]["Fz"], rms["extended"]["Fz"]))
     for k in ("baseline", "extended"):
         summary[k]["rms_residual_per_channel_N"] = rms[k]
+    # issue 9's candidate list: every move the forward selection weighed, in the order it weighed them
+    summary["candidates"] = [{"name": st["move"], "criterion": st["bic"], "criterion_kind": "BIC",
+                              "rms_residual_N": st["rms_N"], "admissible": st["admissible"],
+                              "verdict": st["verdict"]} for st in summary["steps"]]
     summary["exudyn"] = {"steps": check.get("steps", 0), "periodicity_error": check.get("periodicity_error")}
     summary["wall_s"] = round(time.time() - t0, 3)
     notes = _mean_note(means)
