@@ -17,10 +17,11 @@ import time
 
 import numpy as np
 
+from ..errors import InputError
 from ..params.tyre import load_tyre
 from .causes import CHANNELS, Observations
 from .confirm import confirm_gain, rms_per_channel
-from .data import harmonics_of, load_measurement
+from .data import Measurement, harmonics_of
 from .hsu_diagnosis import diagnose_orders
 
 MEAN_LOAD_NOTE = 0.05      # a mean Fz this far off Fz0 is stated (the axle height is set for Fz0)
@@ -75,13 +76,18 @@ def _reduction(base: float, ext: float) -> float:
 
 
 def diagnose(data, tyre="bias_ply", exudyn: bool = True) -> Diagnosis:
-    """Read (a path, or a ``data.Measurement`` already read), reduce to harmonics, diagnose; raises
-    InputError for bad input before any fit. ``exudyn``: re-simulate the baseline and the extended model
+    """Read and validate (a path, through ``formats.read_data`` with the tyre's scales; or a
+    ``data.Measurement`` already read), reduce to harmonics, diagnose; raises InputError for bad input
+    before any fit. ``exudyn``: re-simulate the baseline and the extended model
     in the Exudyn fixed-axle rig (``gain["exudyn"]``, the nonlinear check of the linear gain)."""
-    from .formats import input_notes
+    from .formats import input_notes, read_data
     t0 = time.time()
     params = tyre if hasattr(tyre, "CFz_N_per_m") else load_tyre(tyre)
-    meas = data if hasattr(data, "records") else load_measurement(data, params.Fz0_N)
+    meas = data if isinstance(data, Measurement) else read_data(data, params)
+    if not isinstance(meas, Measurement):
+        raise InputError(getattr(meas, "source", data), "header", "not a time series (speed_kmh,angle_deg,Fx_N,"
+                         "Fz_N): HSU tables and end-of-line records go through hsu_diagnosis / eol_diagnosis "
+                         "(or nu-report diagnose, which recognises the format)")
     harm = harmonics_of(meas)
     obs = observations(harm)
     means = _means(harm, params.Fz0_N)
