@@ -155,4 +155,5 @@ def test_lateral_and_mean_are_reported_not_fitted(tmp_path):
     d = diagnose(path, "bias_ply", exudyn=False).summary
     fy = [r for r in d["not_explained"]["Fy (LFV)"] if r["order"] == 1]
     assert len(fy) == 3 and all(r["amplitude_N"] == pytest.approx(12.0, rel=0.05) for r in fy)
+    assert "Fy (LFV)" in d["discrepancy"] and "not explained" in d["discrepancy"]
     assert len(d["mean"]["Fz_N"]) == 3 and np.allclose(d["mean"]["Fz_over_Fz0"], 1.0, atol=0.02)

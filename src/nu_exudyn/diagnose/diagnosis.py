@@ -122,6 +122,9 @@ def diagnose(data, tyre="bias_ply", exudyn: bool = True) -> Diagnosis:
     summary["exudyn"] = {"steps": check.get("steps", 0), "periodicity_error": check.get("periodicity_error")}
     summary["wall_s"] = round(time.time() - t0, 3)
     notes = _mean_note(means)
+    if extra["not_explained"]:
+        fy = max(r["amplitude_N"] for r in extra["not_explained"]["Fy (LFV)"])
+        notes.append(f"Fy (LFV) harmonics up to {fy:.3g} N are not explained: the in-plane model has no lateral force.")
     if notes:
         summary["discrepancy"] += " " + " ".join(notes)
     return Diagnosis(summary=summary, arrays=arrays, notes=tuple(input_notes(meas)))
