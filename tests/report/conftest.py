@@ -1,5 +1,6 @@
 """Fixtures of the report/pipeline tests: one quick report for the whole session, a private copy of the
 data root (NU_EXUDYN_ROOT), and a counter of simulations."""
+import os
 import shutil
 
 import pytest
@@ -17,7 +18,9 @@ def quick_report(tmp_path_factory):
     quick grids are simulated once per test session, not twice."""
     out = tmp_path_factory.mktemp("quick") / "reports"
     cache = tmp_path_factory.getbasetemp() / ".nu_cache"
-    rc = main(["all", "--quick", "--jobs", "2", "--out", str(out), "--cache-dir", str(cache)])
+    # beside other xdist workers, one process: the cores are already busy with the rest of the tests
+    jobs = "1" if int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1")) > 1 else "2"
+    rc = main(["all", "--quick", "--jobs", jobs, "--out", str(out), "--cache-dir", str(cache)])
     return out, rc
 
 

@@ -124,5 +124,6 @@ def share_y(axes, bottom=0.0):
 
 
 def save(fig, path):
-    fig.savefig(path, dpi=150)
+    # zlib level 1: PIL's default (6) spent a sixth of the quick report's figure time compressing
+    fig.savefig(path, dpi=150, pil_kwargs={"compress_level": 1})
     plt.close(fig)
