@@ -14,8 +14,6 @@ about one beat period determines it: the model is exact for two sinusoids).
 import math
 
 import numpy as np
-from scipy.optimize import minimize_scalar
-from scipy.signal import butter, hilbert, sosfiltfilt
 
 #: half-width of the band around the wheel-order frequency, relative: wide enough for both tyres'
 #: orders (a few % apart), narrow enough to keep the second order and the wheel hop out
@@ -37,6 +35,7 @@ def band_envelope(t_s, x, f_hz: float, half_width: float = BAND_HALF_WIDTH):
     """Hilbert envelope of x band-passed (4th-order Butterworth, zero phase) to f (1 -+ half_width)."""
     t, x = np.asarray(t_s, float), np.asarray(x, float)
     fs = 1.0 / float(np.median(np.diff(t)))
+    from scipy.signal import butter, hilbert, sosfiltfilt   # here: scipy.signal costs 1.5 s at import
     sos = butter(4, [f_hz * (1.0 - half_width), f_hz * (1.0 + half_width)], btype="band", fs=fs, output="sos")
     return np.abs(hilbert(sosfiltfilt(sos, x - np.mean(x))))
 
@@ -60,6 +59,7 @@ def beat_fit(t_s, envelope, min_period_s: float, max_period_s: float) -> dict:
     cost = [_cosine_fit(t, e2, 2 * math.pi / T)[1] for T in periods]
     i = int(np.argmin(cost))
     lo, hi = periods[max(i - 1, 0)], periods[min(i + 1, len(periods) - 1)]
+    from scipy.optimize import minimize_scalar   # here: scipy.optimize costs ~0.7 s at import
     best = minimize_scalar(lambda T: _cosine_fit(t, e2, 2 * math.pi / T)[1], bounds=(lo, hi), method="bounded",
                            options={"xatol": 1e-6 * hi})
     T = float(best.x)

@@ -8,7 +8,6 @@ sources do not hold the standard's text the definition used is stated and marked
 import math
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
 
@@ -152,6 +151,7 @@ def h1_frf(t_s, u, y, nperseg=None, f_max_hz=4.0, overlap=0.5, detrend="constant
     if nperseg is None:
         nperseg = min(int(round(20.0 * fs)), d["u"].size)
     kw = dict(fs=fs, window="hann", nperseg=nperseg, noverlap=int(overlap * nperseg), detrend=detrend)
+    from scipy import signal   # here, not at import: scipy.signal costs 1.5 s in every process
     f, suu = signal.welch(d["u"], **kw)
     _, syy = signal.welch(d["y"], **kw)
     _, suy = signal.csd(d["u"], d["y"], **kw)

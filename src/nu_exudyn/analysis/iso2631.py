@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
 
@@ -107,6 +106,7 @@ def digital_filter(name: str, fs_hz: float):
     _check_rate(fs_hz, wt)
     rows = []
     for num, den in wt.sections():
+        from scipy import signal   # here, not at import: scipy.signal costs 1.5 s in every process
         b, a = signal.bilinear(num, den, fs=fs_hz)
         b = np.concatenate([np.zeros(3 - len(b)), b]) if len(b) < 3 else b
         a = np.concatenate([np.zeros(3 - len(a)), a]) if len(a) < 3 else a
@@ -121,6 +121,7 @@ def weighted(a_mps2, fs_hz: float, name: str = "Wk"):
     a = np.asarray(a_mps2, dtype=float)
     if a.ndim != 1 or not np.all(np.isfinite(a)):
         raise InputError("ISO 2631-1 filter", "a_mps2", "expected a finite 1-D acceleration history")
+    from scipy import signal
     return signal.sosfilt(digital_filter(name, fs_hz), a)
 
 

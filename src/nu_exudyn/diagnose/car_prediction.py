@@ -21,7 +21,6 @@ from functools import lru_cache
 import math
 
 import numpy as np
-from scipy.stats import norm, t as student_t
 
 from ..rigs.full_vehicle_twin import linear_car, order_phasors
 from ..vehicle.linear_car import OUTPUTS
@@ -92,6 +91,7 @@ def end_of_line_car(tyre, orders, rr, cfza, G_rc, G_cfz, s_rr, s_rfv, speeds_kmh
              "propagation": "linear in the measured runout and RFV (gauge and force-channel errors; the "
                             "sheet's CFz and rho0 errors of the split are not carried)"}
     facts["lift_off"] = bool(np.any(np.nansum(np.abs(Y[..., _STEMS.index("contact_Fz")]), axis=2) >= static))
+    from scipy.stats import norm   # here, not at import: scipy.stats costs ~1.3 s in every process
     return Y, sd, float(norm.ppf(0.5 + CI_LEVEL / 2)), facts
 
 
@@ -127,6 +127,7 @@ def predict_car(f, tyre, orders, speeds_kmh, case: str = CASE) -> dict:
     with np.errstate(invalid="ignore", over="ignore"):      # an unbounded parameter: sd inf or nan -> None
         var = np.einsum("...i,ij,...j->...", g, cov, g)
         sd = np.sqrt(np.maximum(var, 0.0))
+    from scipy.stats import t as student_t
     q = float(student_t.ppf(0.5 + CI_LEVEL / 2, f.dof)) if f.dof > 0 else math.inf
     out = {"status": "ok", "speeds_kmh": [float(v) for v in speeds_kmh], "orders": list(orders), "level": CI_LEVEL,
            "rig": f"full car twin (rigs.full_vehicle_twin, case {case}), non-uniform tyre front left",

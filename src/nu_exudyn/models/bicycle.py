@@ -14,7 +14,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from ..errors import InputError
 from ..params._toml import take_number
@@ -118,6 +117,7 @@ class BicycleModel:
         t = np.asarray(time_s, float)
         cols = [_on_grid(u, t) for u in (steering_wheel_rad, lateral_force_N, yaw_moment_Nm)]
         A, B, C, D = self.state_space(speed_mps)
+        from scipy import signal   # here, not at import: scipy.signal costs 1.5 s in every process
         _, y, _ = signal.lsim(signal.StateSpace(A, B, C, D), np.column_stack(cols), t)
         res = {"time_s": t, **{name: y[:, k] for k, name in enumerate(OUTPUTS)}}
         yaw = _cumtrapz(res["yaw_rate_radps"], t)

@@ -10,7 +10,6 @@ from dataclasses import replace
 import numpy as np
 
 from ...paths import vehicle_dir
-from ...production.verdicts import CELLS, customer_limits_file, load_customer_limits
 from .base import StudyKind
 
 QUICK_TYRES = 100
@@ -35,6 +34,8 @@ class ProductionBatch(StudyKind):
         return [("tyres", QUICK_TYRES if quick else "all")]
 
     def files(self, study):
+        # production's modules are imported where used: at import they would pull in the fitting engine (~2 s)
+        from ...production.verdicts import customer_limits_file
         car = [vehicle_dir() / "bmw_e39.toml", vehicle_dir() / "dampers" / "front_mcpherson.csv",
                vehicle_dir() / "dampers" / "rear_multilink.csv"]
         return [*example_files(), customer_limits_file(), *car]
@@ -54,6 +55,7 @@ class ProductionBatch(StudyKind):
         return df
 
     def summary(self, study, df, params):
+        from ...production.verdicts import CELLS, load_customer_limits
         ok = df[df["status"] == "ok"]
         if ok.empty:
             return {}
