@@ -7,7 +7,7 @@ harmonics, stiffness/effective-radius/tangential variations of any order, a mass
 noise. Integrated by scipy in the rim angle, harmonics of the last revolution by FFT -- what an HSU
 machine prints (peak-to-peak per harmonic, phase of the package convention x = |X| sin(n phi + arg X)).
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 import csv
 import math
@@ -30,14 +30,27 @@ class Ring:
     krot: float = 2.176e4
     cz: float = 271.4
     crot: float = 9.90
+    # the ring moves fore-aft on its sidewall (the contact's residual longitudinal stiffness in series);
+    # kx None: a ring that cannot move fore-aft (the contact carries the whole tyre's CFx)
+    kx: float | None = 1.364e6
+    cx: float = 271.4
 
     def scaled(self, k: float) -> "Ring":
         """Sidewall stiffness scaled by k (mode frequencies by sqrt k), damping ratio kept."""
-        return Ring(self.m, self.I, self.kz * k, self.krot * k, self.cz * math.sqrt(k), self.crot * math.sqrt(k))
+        return replace(self, kz=self.kz * k, krot=self.krot * k, cz=self.cz * math.sqrt(k),
+                       crot=self.crot * math.sqrt(k))
 
     def softer_vertical(self, k: float) -> "Ring":
         """Vertical sidewall stiffness scaled by k, damping ratio kept; the twist as on the sheet."""
-        return Ring(self.m, self.I, self.kz * k, self.krot, self.cz * math.sqrt(k), self.crot)
+        return replace(self, kz=self.kz * k, cz=self.cz * math.sqrt(k))
+
+    def twist(self, k: float) -> "Ring":
+        """Rotational sidewall stiffness scaled by k (the twist frequency by sqrt k), damping ratio kept."""
+        return replace(self, krot=self.krot * k, crot=self.crot * math.sqrt(k))
+
+    def twist_hz(self) -> float:
+        """The ring's twist against a fixed rim, sqrt(krot / I)."""
+        return math.sqrt(self.krot / self.I) / (2 * math.pi)
 
     def vertical_hz(self, CFz: float) -> float:
         cres = CFz * self.kz / (self.kz - CFz)
@@ -83,9 +96,12 @@ def _rolling(tyre: Tyre, V: float, n_per_rev: int = 360):
         cres = CFz * ring.kz / (ring.kz - CFz)
         scale = (ring.kz / (ring.kz - CFz)) ** 2
         I_rim = Iw - ring.I
+        if ring.kx is not None:                 # the tread on the ring: residual CFx, its relaxation length
+            CFx = CFx * ring.kx / (ring.kx - CFx)
+            sigma = CFk / CFx
     Om0 = V / re0
 
-    def contact(phi_t, Om_t, z, u):
+    def contact(phi_t, Om_t, z, u, xd=0.0):
         rc = _series(tyre.runout, phi_t)
         drc = _dseries(tyre.runout, phi_t)
         cfz_var = _series(tyre.cfza, phi_t)
@@ -98,7 +114,7 @@ def _rolling(tyre: Tyre, V: float, n_per_rev: int = 360):
             Fz = max((cres + cfz_var * scale) * rho_res, 0.0)
             rho_tot = rho_res * cres / CFz
         re = re0 - eta * (rho_tot - rho0) + rc + _series(tyre.re_var, phi_t)
-        dudt = -(V - Om_t * re) - V * u / sigma
+        dudt = -(V + xd - Om_t * re) - V * u / sigma
         Fx = CFx * u
         ft = _series(tyre.ft, phi_t)
         My = -r * (Fx + ft) - Fz * drc
@@ -112,14 +128,15 @@ def _rolling(tyre: Tyre, V: float, n_per_rev: int = 360):
         y0 = [0.0, Om0, 0.0]
     else:
         def rhs(phi, y):
-            t, Om, b, bd, z, zd, u = y
-            _, Fz, dudt, My = contact(phi + b, Om + bd, z, u)
+            t, Om, b, bd, z, zd, u, x, xd = y
+            Fx, Fz, dudt, My = contact(phi + b, Om + bd, z, u, xd)
             tw = ring.krot * b + ring.crot * bd          # sidewall torque on the rim
             dOm = tw / I_rim
             bdd = (My - tw) / ring.I - dOm
             zdd = (Fz - Fz0 - ring.kz * z - ring.cz * zd) / ring.m
-            return [1.0 / Om, dOm / Om, bd / Om, bdd / Om, zd / Om, zdd / Om, dudt / Om]
-        y0 = [0.0, Om0, 0.0, 0.0, 0.0, 0.0, 0.0]
+            xdd = 0.0 if ring.kx is None else (Fx - ring.kx * x - ring.cx * xd) / ring.m
+            return [1.0 / Om, dOm / Om, bd / Om, bdd / Om, zd / Om, zdd / Om, dudt / Om, xd / Om, xdd / Om]
+        y0 = [0.0, Om0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     T = 2 * math.pi / Om0
     settle = max(4, math.ceil(SETTLE_S / T))
     phi_rec = 2 * math.pi * (settle + np.arange(n_per_rev) / n_per_rev)
@@ -134,9 +151,11 @@ def _rolling(tyre: Tyre, V: float, n_per_rev: int = 360):
             _, Om, u = sol.y[:, i]
             Fx[i], Fz[i], _, _ = contact(phi, Om, 0.0, u)
         else:
-            _, Om, b, bd, z, zd, u = sol.y[:, i]
-            Fx[i], _, _, _ = contact(phi + b, Om + bd, z, u)
-            Fz[i] = Fz0 + ring.kz * z + ring.cz * zd          # the sidewall carries the rim
+            _, Om, b, bd, z, zd, u, x, xd = sol.y[:, i]
+            Fx[i], _, _, _ = contact(phi + b, Om + bd, z, u, xd)
+            if ring.kx is not None:
+                Fx[i] = ring.kx * x + ring.cx * xd            # the sidewall carries the rim
+            Fz[i] = Fz0 + ring.kz * z + ring.cz * zd
     Om = sol.y[1]
     f = tyre.unbalance * Om ** 2
     Fx -= f * np.sin(phi_rec - tyre.unbalance_phase)

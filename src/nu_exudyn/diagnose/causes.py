@@ -3,18 +3,20 @@
 One model for every format that gives order harmonics (HSU tables, and the phasors of a time series):
 the order-n [Fx, Fz] phasor at speed v is
 
-    X(v, n) = T(n Omega(v); body) * sum_terms G_term(v) p_term,
+    X(v, n) = sum_terms G_term(v, n; body) p_term,
 
 * terms: runout of order n (``runout``) and every effect that declares a fit basis (models/effects):
   radial stiffness variation, effective-radius variation and tangential force variation at any order,
   the mass unbalance at order 1; ``p`` is the term's complex amplitude (``Effect.from_fit``),
 * ``G`` the linearised single-point fixed-axle response of a unit term (models.linear.order_phasors
   of the one contact law), nothing restated here,
-* ``T`` the tyre body: 1 on the single point; on the rigid ring the loaded vertical mode on Fz,
-  T = 1 / (1 - r^2 + 2 i zeta r), r = omega / (2 pi f), f fitted within :data:`RING_BOUNDS_HZ`, zeta
-  the sheet's ring damping. This is a reduced form of models.tyre_body.RigidRing (the ring on its
-  sidewalls with the contact in series: static limit 1, so the single point's low-speed forces are
-  kept). The rotational mode (25-60 Hz) is not fitted: see :data:`ROTATIONAL_HELD_HZ`.
+* on the rigid ring, ``G`` is instead the ring's own linearised fixed-axle response
+  (models.linear_body: models.tyre_body.RigidRing on the spinning rim, the contact on the ring), its two
+  mode frequencies fitted within :data:`RING_BOUNDS_HZ`: the loaded vertical mode sqrt((kz + Cz_res) / m)
+  (it shapes RFV, and TFV through the effective radius) and the ring's twist against the rim
+  sqrt(krot / Iyy) (it shapes TFV only: Fz does not depend on the twist to first order). The sidewall
+  stiffnesses follow from the frequencies (:func:`ring_tyre`), the damping ratios stay the sheet's. The
+  twist is fitted only when the file has TFV; without it, it is held at the sheet's value.
 
 Ring bounds are a choice, not a cited source: 60-110 Hz for the vertical and 25-60 Hz for the rotational
 in-plane mode bracket the passenger-car values the rigid-ring literature quotes (MF-Swift, ~80 and
@@ -26,7 +28,7 @@ the phase of each order's runout is the reference (a common phase per order is n
 Confidence: linearised least-squares covariance, scaled by the residual (s^2 = RSS / dof), 95 %
 intervals with Student's t.
 """
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, field, fields, replace
 import math
 
 import numpy as np
@@ -36,8 +38,9 @@ from scipy.stats import t as student_t
 from ..models.effects import RadialRunout, fitted_effects
 from ..models.effects.base import wrap_angle
 from ..models.linear import linearise_fixed_axle, order_phasors
+from ..models.linear_body import body_inputs, linearise_body_fixed_axle
 from ..models.nonuniformity import Nonuniformity
-from ..models.tyre_body import residual_stiffness
+from ..models.tyre_body import RigidRing, residual_stiffness
 
 KMH = 1 / 3.6
 RUNOUT = "runout"
@@ -45,14 +48,12 @@ RING = "rigid_ring"
 SINGLE_POINT = "single_point"
 RING_BOUNDS_HZ = {"Fz": (60.0, 110.0), "Fx": (25.0, 60.0)}
 DEFAULT_RING_ZETA = 0.05       # when the tyre set has no [rigid_ring] block (a choice)
-#: the rotational (twist) mode is not fitted: in the ring truth of the tests (ring twist against the rim
-#: with the tread's slip in series) its effect on the fixed-axle Fx harmonics is not a second-order
-#: factor on Fx -- fitting one (zeta 0.05, 0.5 or 1, or the vertical factor on Fx) made the fit worse
-#: than leaving Fx on the single point -- so it needs the ring's own linearisation (not done here)
-ROTATIONAL_HELD_HZ = None
+RING_KEYS = {"Fz": "ring_vertical_hz", "Fx": "ring_rotational_hz"}
+RING_KIND = {"Fz": "fz", "Fx": "fx"}
 CHANNELS = ("Fx", "Fz")
 CI_LEVEL = 0.95
 RING_GRID = 11                 # grid points of the ring's frequency over its bounds
+RING_XTOL_HZ = 0.02            # the bounded search's tolerance (well inside any interval a table gives)
 _BY_NAME = {c.fit_basis.name: c for c in fitted_effects()}
 EFFECTS = tuple(_BY_NAME)
 CAUSES = (RUNOUT,) + EFFECTS
@@ -117,6 +118,10 @@ class Plant:
     ring_zeta: dict                  # channel -> damping ratio
     ring_sheet_hz: dict              # channel -> the sheet's mode frequency (starting point), or None
     Fz_scale_N_per_m: float          # CFz: the force of 1 m of runout at low speed
+    law: object = None               # the contact law and wheel inertia (for the ring's responses)
+    Iw: float = None
+    causes: tuple = ()
+    ring_cache: dict = field(default_factory=dict, compare=False, repr=False)
 
 
 def ring_sheet(tyre) -> tuple:
@@ -144,17 +149,68 @@ def plant(law, Iw: float, speeds_kmh, orders, causes=CAUSES) -> Plant:
         for (c, n), arr in unit.items():
             arr[i] = order_phasors(lin, unit_nonuniformity(c, n), (n,))[0]
     f, z = ring_sheet(law.tyre)
-    return Plant(speeds_kmh, tuple(orders), om, unit, z, f, law.tyre.CFz_N_per_m)
+    return Plant(speeds_kmh, tuple(orders), om, unit, z, f, law.tyre.CFz_N_per_m, law, float(Iw), tuple(causes))
 
 
-def ring_factor(pl: Plant, f_hz: dict) -> np.ndarray:
-    """(speed, order, channel) multiplier T of the body: ones on the single point."""
-    out = np.ones((len(pl.speeds_kmh), len(pl.orders), 2), complex)
+def ring_bounds(pl: Plant, ch: str) -> tuple:
+    """Bounds of a ring frequency [Hz]; the loaded vertical mode cannot be below sqrt(4 CFz / m) (the
+    sidewall and the residual contact in series must give CFz)."""
+    lo, hi = RING_BOUNDS_HZ[ch]
+    if ch == "Fz" and pl.law is not None and pl.law.tyre.rigid_ring is not None:
+        lo = max(lo, 1.0001 * math.sqrt(4 * pl.law.tyre.CFz_N_per_m / pl.law.tyre.rigid_ring.ring_mass_kg)
+                 / (2 * math.pi))
+    return lo, hi
+
+
+def ring_tyre(tyre, f_hz: dict):
+    """The tyre set with the ring's sidewalls set for the mode frequencies {"Fz": loaded vertical,
+    "Fx": twist} [Hz], the damping ratios kept: kz is the stiffer root of kz^2 / (kz - CFz) = m w^2
+    (sidewall and residual contact in parallel on the ring, in series for the static CFz)."""
+    r = tyre.rigid_ring
+    Kz = r.ring_mass_kg * (2 * math.pi * f_hz["Fz"]) ** 2
+    kz = 0.5 * (Kz + math.sqrt(max(Kz * Kz - 4 * Kz * tyre.CFz_N_per_m, 0.0)))
+    krot = r.ring_Iyy_kgm2 * (2 * math.pi * f_hz["Fx"]) ** 2
+    ring = replace(r, sidewall_kz_N_per_m=kz, sidewall_krot_Nm_per_rad=krot,
+                   sidewall_cz_Ns_per_m=r.sidewall_cz_Ns_per_m * math.sqrt(kz / r.sidewall_kz_N_per_m),
+                   sidewall_crot_Nms_per_rad=r.sidewall_crot_Nms_per_rad * math.sqrt(krot / r.sidewall_krot_Nm_per_rad))
+    return replace(tyre, rigid_ring=ring)
+
+
+def body_units(pl: Plant, f_hz: dict | None) -> dict:
+    """(cause, order) -> (speed, 2) complex unit responses on the body: the plant's own on the single
+    point, the linearised ring's at the frequencies f_hz (cached on the plant)."""
     if f_hz is None:
-        return out
-    ch = "Fz"
-    r = np.outer(pl.omega0, pl.orders) / (2 * math.pi * f_hz[ch])
-    out[:, :, CHANNELS.index(ch)] = 1.0 / (1.0 - r ** 2 + 2j * pl.ring_zeta[ch] * r)
+        return pl.unit
+    key = (round(float(f_hz["Fz"]), 9), round(float(f_hz["Fx"]), 9))
+    if key not in pl.ring_cache:
+        if "inputs" not in pl.ring_cache:
+            # every term's input phasor per speed (the body loads grow with the spin rate)
+            pl.ring_cache["inputs"] = {t: np.array([body_inputs(unit_nonuniformity(*t), om)[t[1]]
+                                                    for om in pl.omega0]) for t in pl.unit}
+        body = RigidRing(ring_tyre(pl.law.tyre, f_hz))
+        lins = [linearise_body_fixed_axle(body, v * KMH, pl.Iw) for v in pl.speeds_kmh]
+        A = np.stack([lin.A for lin in lins])[:, None]                      # (speed, 1, m, m)
+        om = np.outer(pl.omega0, pl.orders)[..., None, None]                # (speed, order, 1, 1)
+        B = np.stack([lin.B for lin in lins])[:, None]
+        X = np.linalg.solve(1j * om * np.eye(A.shape[-1]) - A, np.broadcast_to(B, om.shape[:2] + B.shape[2:]))
+        H = np.stack([lin.C for lin in lins])[:, None] @ X + np.stack([lin.D for lin in lins])[:, None]
+        pl.ring_cache[key] = {(c, n): np.einsum("sij,sj->si", H[:, pl.orders.index(n)], w)
+                              for (c, n), w in pl.ring_cache["inputs"].items()}
+    return pl.ring_cache[key]
+
+
+def ring_fitted(obs: "Observations", pl: Plant) -> tuple:
+    """Channels whose ring frequency the file can fit: the vertical always, the twist with TFV."""
+    return ("Fz", "Fx") if obs.present[:, :, CHANNELS.index("Fx")].any() else ("Fz",)
+
+
+def ring_start(pl: Plant) -> dict:
+    """The sheet's ring frequencies, inside the bounds."""
+    out = {}
+    for ch in ("Fz", "Fx"):
+        lo, hi = ring_bounds(pl, ch)
+        f = pl.ring_sheet_hz.get(ch)
+        out[ch] = 0.5 * (lo + hi) if f is None else min(max(f, lo), hi)
     return out
 
 
@@ -193,7 +249,7 @@ class Fit:
         for (c, n), p in zip(self.terms, self.p):
             out.update(term_values(c, n, complex(p)))
         if self.body == RING:
-            out.update({"ring_vertical_hz": float(self.ring_hz["Fz"])})
+            out.update({key: float(self.ring_hz[ch]) for ch, key in RING_KEYS.items()})
         return out
 
     def intervals(self) -> dict:
@@ -221,10 +277,14 @@ class Fit:
                 out[ph_key] = (vals[ph_key] - sp, vals[ph_key] + sp) if sp < math.pi else (-math.inf, math.inf)
             else:
                 out[ph_key] = ("reference", "reference")
-        for ch, key, kind in (("Fz", "ring_vertical_hz", "fz"),):
-            if self.body == RING:
-                s = _sd(np.eye(len(self.layout))[idx[(kind, 0)]], self.cov)
+        for ch, key in RING_KEYS.items():
+            if self.body != RING:
+                continue
+            if (RING_KIND[ch], 0) in idx:
+                s = _sd(np.eye(len(self.layout))[idx[(RING_KIND[ch], 0)]], self.cov)
                 out[key] = (self.ring_hz[ch] - q * s, self.ring_hz[ch] + q * s)
+            else:
+                out[key] = ("held at the sheet", "held at the sheet")
         return {k: (_finite(lo), _finite(hi)) for k, (lo, hi) in out.items()}
 
 
@@ -250,12 +310,13 @@ def _sd(g, cov) -> float:
     return math.sqrt(v) if v >= 0 and math.isfinite(v) else math.inf
 
 
-def _design(pl: Plant, terms, body_T) -> np.ndarray:
-    """(speed, order, channel, term) complex design array."""
+def _design(pl: Plant, terms, ring_hz=None) -> np.ndarray:
+    """(speed, order, channel, term) complex design array on the single point (ring_hz None) or the
+    ring at the frequencies ring_hz."""
+    unit = body_units(pl, ring_hz)
     A = np.zeros((len(pl.speeds_kmh), len(pl.orders), 2, len(terms)), complex)
     for j, (c, n) in enumerate(terms):
-        o = pl.orders.index(n)
-        A[:, o, :, j] = pl.unit[(c, n)] * body_T[:, o, :]
+        A[:, pl.orders.index(n), :, j] = unit[(c, n)]
     return A
 
 
@@ -271,14 +332,14 @@ def _layout(terms, obs: Observations, body: str) -> tuple:
         # amplitudes only: the first term of each order carries the order's phase reference
         if obs.phases or first.setdefault(n, j) != j:
             lay.append(("im", j))
-    if body == RING:
-        lay += [("fz", 0)]
     return tuple(lay)
 
 
-def _unpack(x, layout, n_terms):
+def _unpack(x, layout, n_terms, ring_hz=None):
+    """Complex amplitudes and ring frequencies of a real parameter vector; frequencies the layout does
+    not hold are ring_hz's (held)."""
     p = np.zeros(n_terms, complex)
-    f = {}
+    f = dict(ring_hz or {})
     for v, (kind, j) in zip(x, layout):
         if kind == "re":
             p[j] += v
@@ -286,37 +347,61 @@ def _unpack(x, layout, n_terms):
             p[j] += 1j * v
         else:
             f["Fz" if kind == "fz" else "Fx"] = v
-    if f:
-        f.setdefault("Fx", ROTATIONAL_HELD_HZ)
     return p, (f or None)
 
 
 def fit(obs: Observations, pl: Plant, terms, body: str = SINGLE_POINT, start: "Fit | None" = None,
-        n_starts: int = 3, seed: int = 0) -> Fit:
-    """Least squares of the terms (and, on the ring, its vertical frequency) to the observations.
+        n_starts: int = 3, seed: int = 0, ring_search: str = "auto") -> Fit:
+    """Least squares of the terms (and, on the ring, its mode frequencies) to the observations.
 
-    The ring's frequency is profiled: the linear-in-amplitude fit on a grid over its bounds, then a
-    bounded scalar search around the best grid point; its covariance with the amplitudes comes from the
-    full Jacobian at the optimum."""
+    Each ring frequency is profiled in turn -- the amplitude fit on a grid over its bounds, then a
+    bounded scalar search around the best grid point, the other frequency held -- and the pair is
+    refined once more (``ring_search`` "global"; "auto" is that unless ``start`` is a ring fit, then
+    "local": one bounded search per frequency within a grid step of the start's; "held": the start's
+    frequencies kept, for screening). The covariance with the amplitudes comes from the full Jacobian
+    at the optimum."""
     terms = tuple(terms)
     if body != RING:
         return _fit_at(obs, pl, terms, None, start, n_starts, seed)
-    lo, hi = RING_BOUNDS_HZ["Fz"]
-    grid = np.linspace(lo, hi, RING_GRID)
-    fits, prev = [], start
-    for k, fz in enumerate(grid):
-        prev = _fit_at(obs, pl, terms, fz, prev, n_starts if k == 0 else 0, seed)
-        fits.append(prev)
-    i = int(np.argmin([f.rss for f in fits]))
-    res = minimize_scalar(lambda fz: _fit_at(obs, pl, terms, fz, fits[i], 0, seed).rss,
-                          bounds=(grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]), method="bounded",
-                          options={"xatol": 1e-3})
-    best = min([fits[i], _fit_at(obs, pl, terms, float(res.x), fits[i], 0, seed)], key=lambda f: f.rss)
-    return _with_frequency(obs, pl, best, (lo, hi))
+    free = ring_fitted(obs, pl)
+    cur = ring_start(pl)
+    best = None
+    if ring_search == "auto":
+        ring_search = "local" if start is not None and start.body == RING else "global"
+    if ring_search != "global":
+        cur = {**cur, **start.ring_hz}
+        best = _fit_at(obs, pl, terms, cur, start, n_starts, seed)
+        if ring_search == "held":
+            return _with_frequency(obs, pl, best, free)
+
+    def at(ch, f, prev, ns=0):
+        return _fit_at(obs, pl, terms, {**cur, ch: float(f)}, prev, ns, seed)
+
+    for sweep in (range(2 if len(free) > 1 else 1) if ring_search == "global" else (1,)):
+        for ch in free:
+            lo, hi = ring_bounds(pl, ch)
+            if sweep == 0:
+                grid = np.linspace(lo, hi, RING_GRID)
+                fits, prev = [], best or start
+                for k, fr in enumerate(grid):
+                    prev = at(ch, fr, prev, n_starts if (k == 0 and best is None) else 0)
+                    fits.append(prev)
+                i = int(np.argmin([f.rss for f in fits]))
+                seed_fit, bracket = fits[i], (grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)])
+            else:
+                step = (hi - lo) / (RING_GRID - 1)
+                seed_fit = best
+                bracket = (max(lo, cur[ch] - step), min(hi, cur[ch] + step))
+            res = minimize_scalar(lambda fr: at(ch, fr, seed_fit).rss, bounds=bracket, method="bounded",
+                                  options={"xatol": RING_XTOL_HZ})
+            cand = [seed_fit, at(ch, float(res.x), seed_fit)] + ([best] if best is not None else [])
+            best = min(cand, key=lambda f: f.rss)
+            cur = dict(best.ring_hz)
+    return _with_frequency(obs, pl, best, free)
 
 
 def _residual(obs: Observations, pl: Plant, terms, p, ring_hz) -> np.ndarray:
-    m = (_design(pl, terms, ring_factor(pl, None if ring_hz is None else {"Fz": ring_hz, "Fx": None})) @ p)[obs.present]
+    m = (_design(pl, terms, ring_hz) @ p)[obs.present]
     y = obs.values[obs.present]
     w = _weights(obs)[obs.present]
     if obs.phases:
@@ -325,27 +410,33 @@ def _residual(obs: Observations, pl: Plant, terms, p, ring_hz) -> np.ndarray:
     return (np.abs(m) - y.real) * w
 
 
-def _with_frequency(obs, pl, f: "Fit", bounds) -> "Fit":
-    """The ring fit's covariance over amplitudes and frequency (central differences, scaled)."""
-    layout = f.layout + (("fz", 0),)
-    fz = f.ring_hz["Fz"]
-    sc = np.array([1.0 / max(float(np.max(np.abs(pl.unit[f.terms[j]]))), 1e-300) for _, j in f.layout] + [fz])
+def _with_frequency(obs, pl, f: "Fit", free) -> "Fit":
+    """The ring fit's covariance over amplitudes and the fitted frequencies (central differences, scaled)."""
+    layout = f.layout + tuple((RING_KIND[ch], 0) for ch in free)
+    nf = len(free)
+    fr = [f.ring_hz[ch] for ch in free]
+    sc = np.array([1.0 / max(float(np.max(np.abs(pl.unit[f.terms[j]]))), 1e-300) for _, j in f.layout] + fr)
 
     def r(xs):
-        p, _ = _unpack(xs[:-1] * sc[:-1], f.layout, len(f.terms))
-        return _residual(obs, pl, f.terms, p, xs[-1] * sc[-1])
+        p, _ = _unpack(xs[:-nf] * sc[:-nf], f.layout, len(f.terms))
+        return _residual(obs, pl, f.terms, p, {**f.ring_hz, **dict(zip(free, xs[-nf:] * sc[-nf:]))})
 
-    x0 = np.array([_component(f.p, kind, j) for kind, j in f.layout] + [fz]) / sc
+    x0 = np.array([_component(f.p, kind, j) for kind, j in f.layout] + fr) / sc
     J = np.zeros((f.n, len(x0)))
     for k in range(len(x0)):
-        h = 1e-6 * max(abs(x0[k]), 1e-3)
+        # the frequencies' step is larger: the ring's responses come from a finite-difference linearisation
+        h = (1e-6 if k < len(x0) - nf else 1e-4) * max(abs(x0[k]), 1e-3)
         e = np.zeros(len(x0))
         e[k] = h
         J[:, k] = (r(x0 + e) - r(x0 - e)) / (2 * h)
     dof = f.n - len(layout)
     cov = _covariance(J, f.rss, dof, sc)
-    at = () if bounds[0] * (1 + 1e-3) < fz < bounds[1] * (1 - 1e-3) else (len(layout) - 1,)
-    return Fit(f.terms, RING, f.p, f.ring_hz, cov, layout, f.rss, f.n, len(layout), f.predicted, at)
+    at = []
+    for i, ch in enumerate(free):
+        lo, hi = ring_bounds(pl, ch)
+        if not lo * (1 + 1e-3) < f.ring_hz[ch] < hi * (1 - 1e-3):
+            at.append(len(f.layout) + i)
+    return Fit(f.terms, RING, f.p, f.ring_hz, cov, layout, f.rss, f.n, len(layout), f.predicted, tuple(at))
 
 
 def _component(p, kind, j) -> float:
@@ -353,13 +444,13 @@ def _component(p, kind, j) -> float:
 
 
 def _fit_at(obs: Observations, pl: Plant, terms, ring_hz, start, n_starts, seed) -> Fit:
-    """Amplitudes only (body fixed: single point, or the ring at ring_hz)."""
+    """Amplitudes only (body fixed: single point, or the ring at the frequencies ring_hz {"Fz", "Fx"})."""
     layout = _layout(terms, obs, SINGLE_POINT)
-    fdict = None if ring_hz is None else {"Fz": float(ring_hz), "Fx": None}
+    fdict = None if ring_hz is None else dict(ring_hz)
     w = _weights(obs)[obs.present]
     y = obs.values[obs.present]
     n = int(y.size * (2 if obs.phases else 1))
-    A = _design(pl, terms, ring_factor(pl, fdict))[obs.present]
+    A = _design(pl, terms, fdict)[obs.present]
     # work in scaled parameters (a unit of each gives ~1 N somewhere): metres and N/m side by side
     sc = np.array([1.0 / max(float(np.max(np.abs(pl.unit[terms[j]]))), 1e-300) for _, j in layout])
     D = np.zeros((len(layout), len(terms)), complex)      # p = (xs * sc) @ D
@@ -402,7 +493,7 @@ def _fit_at(obs: Observations, pl: Plant, terms, ring_hz, start, n_starts, seed)
     p = (xs * sc) @ np.where(D != 0, D / np.where(D != 0, sc[:, None], 1), 0)
     body = SINGLE_POINT if ring_hz is None else RING
     out = Fit(terms, body, p, fdict, cov, layout, rss, n, len(layout))
-    out.predicted = _design(pl, terms, ring_factor(pl, fdict)) @ p
+    out.predicted = _design(pl, terms, fdict) @ p
     return out
 
 

@@ -15,7 +15,7 @@ import numpy as np
 from ..errors import InputError
 from ..models.contact import ContactLaw
 from ..params.tyre import load_tyre
-from .causes import CHANNELS, Observations, plant, rms_N
+from .causes import CHANNELS, RING_BOUNDS_HZ, Observations, plant, rms_N
 from .predict import predict_fixed_axle
 from .selection import PRACTICAL_FRACTION, identifiability_notes, residual_reduction, select
 
@@ -61,8 +61,10 @@ def _fit_summary(f, obs) -> dict:
             "ci95": {k: [_json_number(x) for x in v] for k, v in f.intervals().items()},
             "rms_residual_N": rms_N(f, obs), "bic": f.bic, "dof": f.dof,
             "terms": [f"{c} H{n}" for c, n in f.terms],
-            **({"ring_rotational_mode": "not fitted: a second-order factor on Fx does not describe it "
-                "(diagnose.causes.ROTATIONAL_HELD_HZ)"} if f.body == "rigid_ring" else {})}
+            **({"ring_model": "the rigid ring linearised on the fixed axle (models.linear_body); vertical and "
+                "rotational (twist) mode frequencies fitted within their bounds "
+                f"{ {k: list(v) for k, v in RING_BOUNDS_HZ.items()} } Hz, the twist only with TFV"}
+               if f.body == "rigid_ring" else {})}
 
 
 def _json_number(x):

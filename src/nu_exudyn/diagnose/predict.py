@@ -8,7 +8,7 @@ import numpy as np
 from scipy.stats import t as student_t
 
 from .car_prediction import car_prediction
-from .causes import CHANNELS, CI_LEVEL, Fit, _design, _unpack, plant, ring_factor
+from .causes import CHANNELS, CI_LEVEL, Fit, _design, _unpack, plant
 
 CUSTOMER_SPEEDS_KMH = (80.0, 90.0, 100.0, 110.0, 120.0)
 
@@ -22,8 +22,8 @@ def _x_of(f: Fit) -> np.ndarray:
 
 
 def predicted_phasors(f: Fit, pl, x=None) -> np.ndarray:
-    p, fr = (f.p, f.ring_hz) if x is None else _unpack(x, f.layout, len(f.terms))
-    return _design(pl, f.terms, ring_factor(pl, fr)) @ p
+    p, fr = (f.p, f.ring_hz) if x is None else _unpack(x, f.layout, len(f.terms), f.ring_hz)
+    return _design(pl, f.terms, fr) @ p
 
 
 def predict_fixed_axle(f: Fit, law, Iw: float, orders, speeds_kmh=CUSTOMER_SPEEDS_KMH, car: bool = True) -> dict:

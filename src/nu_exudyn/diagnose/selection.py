@@ -59,11 +59,16 @@ def _with(base: Fit, move):
     return base.terms + (move,), base.body
 
 
-def _moves(obs: Observations, current: Fit, causes) -> list:
+def has_ring(pl) -> bool:
+    """The ring is a move only for a tyre set with a [rigid_ring] block (its mass and inertia)."""
+    return pl is None or pl.law is None or pl.law.tyre.rigid_ring is not None
+
+
+def _moves(obs: Observations, current: Fit, causes, pl=None) -> list:
     have = set(current.terms)
     orders = [n for j, n in enumerate(obs.orders) if obs.present[:, j, :].any()]
     out = [(c, n) for c in causes if c != RUNOUT for n in cause_orders(c, orders) if (c, n) not in have]
-    if current.body == SINGLE_POINT:
+    if current.body == SINGLE_POINT and has_ring(pl):
         out.append(RING)
     return out
 
@@ -101,6 +106,12 @@ def judge_move(obs, current: Fit, new: Fit, move, threshold_N: float) -> list:
     return reasons
 
 
+def _refit(obs, pl, current: Fit, mv, screened: Fit) -> tuple:
+    terms, body = _with(current, mv)
+    new = fit(obs, pl, terms, body, start=screened, ring_search="local")
+    return (new.bic, mv, new)
+
+
 def label(move) -> str:
     return RING if move == RING else f"{move[0]} H{move[1]}"
 
@@ -113,10 +124,14 @@ def select(obs: Observations, pl, threshold_N: float, causes=CAUSES) -> dict:
     current, steps, chosen = base, [], []
     for _ in range(MAX_MOVES):
         tried = []
-        for mv in _moves(obs, current, causes):
+        for mv in _moves(obs, current, causes, pl):
             terms, body = _with(current, mv)
-            new = fit(obs, pl, terms, body, start=current)
+            # on the ring a term is screened at the current ring frequencies; the contenders are refitted
+            new = fit(obs, pl, terms, body, start=current, ring_search="held" if current.body == RING else "auto")
             tried.append((new.bic, mv, new))
+        if current.body == RING and tried:
+            top = min(b for b, _, _ in tried) + BIC_MARGIN + RIVAL_MARGIN
+            tried = [(f.bic, mv, f) if b > top else _refit(obs, pl, current, mv, f) for b, mv, f in tried]
         if not tried:
             break
         tried.sort(key=lambda t: t[0])
