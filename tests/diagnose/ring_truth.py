@@ -140,7 +140,9 @@ def _rolling(tyre: Tyre, V: float, n_per_rev: int = 360):
     T = 2 * math.pi / Om0
     settle = max(4, math.ceil(SETTLE_S / T))
     phi_rec = 2 * math.pi * (settle + np.arange(n_per_rev) / n_per_rev)
-    sol = solve_ivp(rhs, (0.0, phi_rec[-1] + 1e-9), y0, t_eval=phi_rec, method="DOP853", rtol=1e-7,
+    # the tread on a fore-aft ring relaxes within ~0.2 ms (its residual relaxation length): stiff
+    stiff = ring is not None and ring.kx is not None
+    sol = solve_ivp(rhs, (0.0, phi_rec[-1] + 1e-9), y0, t_eval=phi_rec, method="LSODA" if stiff else "DOP853", rtol=1e-7,
                     atol=1e-11, max_step=2 * math.pi / 36)
     if not sol.success:
         raise RuntimeError(sol.message)

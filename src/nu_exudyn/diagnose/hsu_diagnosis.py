@@ -87,7 +87,7 @@ def diagnose_orders(obs: Observations, params, source: str, extra: dict | None =
     cause = sel["cause"]
     verdict = "identified" if cause != "none" and not rivals else ("not separable" if rivals else "none")
     summary = {
-        "cause": cause, "verdict": verdict, "data_file": source, "tyre": params.name,
+        "cause": cause, "verdict": verdict, "candidates": sel["candidates"], "data_file": source, "tyre": params.name,
         "speeds_kmh": obs.speeds_kmh.tolist(), "orders": list(obs.orders), "phases": obs.phases,
         "baseline": {**_fit_summary(base, obs),
                      "assumption": "every harmonic is runout on the single point (rc_n refitted to all speeds)"},

@@ -34,6 +34,10 @@ SEPARATING = {
         "harmonics H2-H4 at speeds where n x the wheel's rotation frequency nears the ring modes (60-110 Hz "
         "vertical, 25-60 Hz rotational), or more speeds spread over the range (a resonance bends, a speed-squared "
         "growth does not), or a balancing-machine check of the wheel",
+    frozenset({"effective_radius_variation", "radial_stiffness_variation"}):
+        "the unloaded geometric radial runout (an end-of-line H{k}RR_mm record: RFV beyond CFz x runout is the "
+        "stiffness variation), or phases (H{k}RFV_phase_deg with H{k}TFV_phase_deg), or TFV at low speed (below "
+        "~60 km/h an effective-radius variation's TFV and the runout's differ in shape; above, they scale alike)",
     frozenset({"effective_radius_variation", "tangential_force_variation"}):
         "TFV at a low speed (an effective-radius variation's TFV grows with speed, a tread force does not)",
 }
@@ -149,8 +153,34 @@ def select(obs: Observations, pl, threshold_N: float, causes=CAUSES) -> dict:
         chosen.append((mv, current, new, tried))
         current = new
     rivals = _rivals(obs, pl, current, chosen)
+    candidates = cause_candidates(chosen, rivals)
     return {"baseline": base, "extended": current, "steps": steps, "rivals": rivals,
-            "cause": current.name, "moves": [label(m) for m, *_ in chosen]}
+            "cause": cause_name(current, candidates), "candidates": candidates,
+            "moves": [label(m) for m, *_ in chosen]}
+
+
+def cause_candidates(chosen, rivals) -> list:
+    """Per chosen move, the causes the data cannot tell from it (itself first)."""
+    out = []
+    for mv, *_ in chosen:
+        alts = [_move_cause(mv)]
+        for r in rivals:
+            if r["chosen"] == label(mv):
+                c = r["rival"].split(" ")[0]
+                if c not in alts:
+                    alts.append(c)
+        out.append(alts)
+    return out
+
+
+def cause_name(final: Fit, candidates) -> str:
+    """The extended model's name, where a move the data cannot separate from a rival names every
+    candidate ("a|b"): a verdict of not separable picks none of them as the cause."""
+    def rank(c):
+        return CAUSES.index(c) if c in CAUSES else len(CAUSES)
+    if not candidates:
+        return final.name
+    return "+".join("|".join(sorted(alts, key=rank)) for alts in sorted(candidates, key=lambda a: rank(a[0])))
 
 
 def _rivals(obs, pl, final: Fit, chosen) -> list:
