@@ -137,3 +137,24 @@ def test_nothing_to_fit_is_bad_input_exit_2(tmp_path, capsys):
         assert not out.exists()
         err = capsys.readouterr().err
         assert path.name in err and len(err.strip().splitlines()) == 1
+
+
+def test_nonlinear_rig_confirms_the_split_of_one_record(tmp_path):
+    """The record with the largest stiffness share, re-run on the nonlinear Exudyn fixed axle with its
+    runout and split stiffness variation, gives the measured RFV harmonics; a split off by 20 % fails."""
+    from nu_exudyn.diagnose.eol_diagnosis import confirm_record
+    from nu_exudyn.params.tyre import load_tyre
+    rng = np.random.default_rng(5)
+    tyres = {"A": record(rng, ((1, 0.5e-3, 0.2), (2, 0.2e-3, 1.0)), cfza=((1, 2.0e4, 0.7),), sheet=1.05),
+             "B": record(rng, ((1, 0.4e-3, -0.5),))}
+    eol = read_data(write_eol(tmp_path / "e.csv", tyres), "bias_ply")
+    d = diagnose_eol(eol, "bias_ply", car=False)
+    c = d["confirmation"]
+    assert c["status"] == "confirmed" and c["tyre_id"] == "A" and c["max_relative_difference"] < 0.05, c
+    assert "nonlinear fixed axle" in d["verified_by"]
+    rec = eol.records[0]
+    rr = [rec.runout_m[k].phasor() for k in ORDERS]
+    rfv = [rec.rfv_N[k].phasor() for k in ORDERS]
+    split_cfza = [complex(o["cfza_N_per_m"]) * np.exp(1j * o["cfza_phase_rad"]) for o in d["tyres"][0]["orders"]]
+    bad = confirm_record(load_tyre("bias_ply"), rec, ORDERS, rr, [1.2 * x for x in split_cfza], rfv, [True] * 3)
+    assert bad["status"] == "failed" and bad["max_relative_difference"] > 0.05, bad

@@ -28,7 +28,7 @@ NONE_TYRE = Tyre(runout=((1, 0.8e-3, 0.3), (2, 0.3e-3, 1.0)), sheet=SHEET)
 def _diagnose(tmp_path, clean, name="hsu.csv", **kw):
     header, rows = hsu_rows(clean, **kw)
     table = read_data(write(tmp_path / name, header, rows), "bias_ply")
-    return diagnose_hsu(table, "bias_ply")[0]
+    return diagnose_hsu(table, "bias_ply", confirm=False)[0]
 
 
 def _subset(clean, speeds, orders=None):

@@ -75,6 +75,11 @@ def unit_nonuniformity(cause: str, order: int, p: complex = 1.0 + 0j) -> Nonunif
     return Nonuniformity.of(replace(e, order=order) if order != 1 else e)
 
 
+def fit_nonuniformity(terms, p) -> Nonuniformity:
+    """The non-uniformity of fitted terms (cause, order) with complex amplitudes p, all together."""
+    return Nonuniformity.of(*[e for t, pj in zip(terms, p) for e in unit_nonuniformity(*t, complex(pj)).effects])
+
+
 def amplitude_keys(cause: str, order: int) -> tuple:
     a, ph = ("rc_m", "rc_phase_rad") if cause == RUNOUT else _BY_NAME[cause].fit_basis.keys
     if order == 1:
@@ -355,8 +360,8 @@ def fit(obs: Observations, pl: Plant, terms, body: str = SINGLE_POINT, start: "F
     """Least squares of the terms (and, on the ring, its mode frequencies) to the observations.
 
     Each ring frequency is profiled in turn -- the amplitude fit on a grid over its bounds, then a
-    bounded scalar search around the best grid point, the other frequency held -- and the pair is
-    refined once more (``ring_search`` "global"; "auto" is that unless ``start`` is a ring fit, then
+    bounded scalar search around the best grid point, the other frequency held; the vertical first, which
+    RFV fixes whatever the twist (``ring_search`` "global"; "auto" is that unless ``start`` is a ring fit, then
     "local": one bounded search per frequency within a grid step of the start's; "held": the start's
     frequencies kept, for screening). The covariance with the amplitudes comes from the full Jacobian
     at the optimum."""
@@ -377,7 +382,7 @@ def fit(obs: Observations, pl: Plant, terms, body: str = SINGLE_POINT, start: "F
     def at(ch, f, prev, ns=0):
         return _fit_at(obs, pl, terms, {**cur, ch: float(f)}, prev, ns, seed)
 
-    for sweep in (range(2 if len(free) > 1 else 1) if ring_search == "global" else (1,)):
+    for sweep in ((0,) if ring_search == "global" else (1,)):
         for ch in free:
             lo, hi = ring_bounds(pl, ch)
             if sweep == 0:

@@ -13,13 +13,14 @@ from ..rigs.steady import steady_point, with_rule
 KMH = 1 / 3.6
 
 
-def rig_phasors(law: ContactLaw, Iw: float, speed_kmh: float, orders, n_rev: int = 2) -> dict:
-    """Periodic fixed-axle rolling in Exudyn; complex order phasors of the rim forces on the absolute angle.
+def rig_phasors(law: ContactLaw, Iw: float, speed_kmh: float, orders, n_rev: int = 2, body=None) -> dict:
+    """Periodic fixed-axle rolling in Exudyn; complex order phasors of the rim forces on the absolute angle
+    (``body``: a tyre body carrying its own law, e.g. the rigid ring; None: the single point on ``law``).
 
     Returns {"Fx": array over orders, "Fz": ..., "periodicity_error": float, "converged": bool,
     "steps": int}.
     """
-    rig = fa.FixedAxleRig(law, Iw, speed_kmh * KMH)
+    rig = fa.FixedAxleRig(law, Iw, speed_kmh * KMH, body=body)
     st = steady_point(rig, with_rule(rig, n_rev=n_rev, aligned=True))
     return {"Fx": st.phasors("Fx", orders), "Fz": st.phasors("Fz", orders),
             "periodicity_error": st.periodicity_error, "converged": st.converged, "steps": st.steps}

@@ -27,7 +27,9 @@ from ..errors import InputError
 from ..models.contact import ContactLaw
 from ..params.tyre import load_tyre
 from .car_prediction import HUB_FZ, bands, end_of_line_car
-from .causes import plant
+from .causes import fit_nonuniformity, plant
+from .confirm import rig_phasors
+from .hsu_diagnosis import CONFIRM_REL
 from .predict import CUSTOMER_SPEEDS_KMH
 
 SIGMA_RR_M = 0.01e-3 / 2          # gauge resolution 0.01 mm peak-to-peak (a choice)
@@ -104,7 +106,43 @@ def verdicts(run_N, stiff_N, s_run, s_stiff) -> np.ndarray:
     return np.where(stiff_sig & run_sig, "both", np.where(stiff_sig, "stiffness_variation", "runout"))
 
 
-def diagnose_eol(eol, tyre="bias_ply") -> dict:
+def confirm_record(params, rec, orders, rr, cfza, rfv, ok) -> dict:
+    """One record's split re-run on the nonlinear Exudyn fixed axle (single point, at the record's speed):
+    its RFV harmonics (phasors on the absolute angle) against the measured ones, which the linear split
+    reproduces by construction."""
+    t0 = time.time()
+    js = [j for j in range(len(orders)) if ok[j]]
+    terms = [("runout", orders[j]) for j in js] + [("radial_stiffness_variation", orders[j]) for j in js]
+    nu = fit_nonuniformity(terms, [rr[j] for j in js] + [cfza[j] for j in js])
+    out = {"rig": "Exudyn fixed axle, nonlinear contact law (single_point)", "tyre_id": rec.tyre_id,
+           "speed_kmh": rec.speed_kmh, "orders": [orders[j] for j in js], "tolerance_rel": CONFIRM_REL}
+    try:
+        r = rig_phasors(ContactLaw(params, nu), params.Iw_nonuniformity_kgm2, rec.speed_kmh, orders)
+    except Exception as exc:          # noqa: BLE001 - the linear split stands; the check says why not
+        return {**out, "status": "failed", "reason": f"{type(exc).__name__}: {exc}", "wall_s": round(time.time() - t0, 3)}
+    X = np.asarray(r["Fz"])[js]
+    y = np.asarray(rfv)[js]
+    worst = float(np.max(np.abs(X - y)) / max(float(np.max(np.abs(y))), 1e-12))
+    ok_all = bool(r["converged"]) and worst <= CONFIRM_REL
+    return {**out, "measured_RFV_N": np.abs(y).tolist(), "nonlinear_RFV_N": np.abs(X).tolist(),
+            "max_relative_difference": worst, "converged": bool(r["converged"]),
+            "periodicity_error": r["periodicity_error"], "status": "confirmed" if ok_all else "failed",
+            "wall_s": round(time.time() - t0, 3)}
+
+
+def _confirm_one(params, recs, orders, rr, cfza, rfv, ok, stiff_N, verdict) -> dict:
+    """The record to confirm: the one with the largest stiffness share named, else the first with a split."""
+    named = ok & np.isin(verdict, ("stiffness_variation", "both"))
+    if named.any():
+        i = int(np.argmax(np.where(named, np.abs(np.nan_to_num(stiff_N)), -1.0).max(axis=1)))
+    elif ok.any():
+        i = int(np.flatnonzero(ok.any(axis=1))[0])
+    else:
+        return {"status": "not computed", "reason": "no record has runout and RFV with phases"}
+    return confirm_record(params, recs[i], orders, rr[i], cfza[i], rfv[i], ok[i])
+
+
+def diagnose_eol(eol, tyre="bias_ply", *, confirm: bool = True, car: bool = True) -> dict:
     t0 = time.time()
     params = tyre if hasattr(tyre, "CFz_N_per_m") else load_tyre(tyre)
     recs = eol.records
@@ -139,7 +177,10 @@ def diagnose_eol(eol, tyre="bias_ply") -> dict:
             else:
                 per.append(_not_separable(k, rr_amp[i, j], rfv_amp[i, j], abs(G_rc[i, j]), abs(G_cfz[i, j])))
         rows.append({"tyre_id": r.tyre_id, "line": r.line, "speed_kmh": r.speed_kmh, "orders": per})
-    car = _car(params, orders, rr, rfv, cfza, G_rc, G_cfz, verdict, ok, rows)
+    car = _car(params, orders, rr, rfv, cfza, G_rc, G_cfz, verdict, ok, rows) if car else \
+        {"status": "not computed", "reason": "diagnose_eol(..., car=False)"}
+    check = _confirm_one(params, recs, orders, rr, cfza, rfv, ok, stiff_N, verdict) if confirm else \
+        {"status": "not computed", "reason": "diagnose_eol(..., confirm=False)"}
     counts = {}
     for row in rows:
         for o in row["orders"]:
@@ -147,7 +188,9 @@ def diagnose_eol(eol, tyre="bias_ply") -> dict:
             counts[f"H{o['order']}"][o["verdict"]] += 1
     return {"format": "end_of_line", "data_file": eol.source, "tyre": params.name, "orders": list(orders),
             "tyres": rows, "verdict_counts": counts, "unused_columns": list(eol.unused_columns),
-            "cause": _file_cause(counts), "car_prediction": car,
+            "cause": _file_cause(counts), "car_prediction": car, "confirmation": check,
+            "verified_by": "linear model" + (f"; nonlinear fixed axle on tyre {check['tyre_id']} at "
+                                             f"{check['speed_kmh']:g} km/h" if check["status"] == "confirmed" else ""),
             "rules": {"sigma_rr_m": SIGMA_RR_M, "sigma_rfv_N": SIGMA_RFV_N, "sigma_rel": SIGMA_REL,
                       "sheet_rel_sd": SHEET_REL, "model": "single point, linearised at the record's speed"},
             "wall_s": round(time.time() - t0, 3)}

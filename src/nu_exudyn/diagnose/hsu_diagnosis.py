@@ -15,11 +15,16 @@ import numpy as np
 from ..errors import InputError
 from ..models.contact import ContactLaw
 from ..params.tyre import load_tyre
-from .causes import CHANNELS, RING_BOUNDS_HZ, Observations, plant, rms_N
+from ..models.tyre_body import RigidRing
+from .causes import CHANNELS, RING, RING_BOUNDS_HZ, Observations, fit_nonuniformity, plant, ring_tyre, rms_N
+from .confirm import rig_phasors
 from .predict import predict_fixed_axle
 from .selection import PRACTICAL_FRACTION, identifiability_notes, residual_reduction, select
 
 FAMILY_CHANNEL = {"TFV": "Fx", "RFV": "Fz"}
+#: the nonlinear rig confirms the linear model when every harmonic the file has agrees to this fraction of
+#: the largest harmonic of its channel (the linearisation's own error at these runouts is ~1 %; a choice)
+CONFIRM_REL = 0.05
 
 
 def observations(table) -> Observations:
@@ -72,7 +77,39 @@ def _json_number(x):
     return x if isinstance(x, str) or math.isfinite(x) else ("unbounded" if x > 0 else "-unbounded")
 
 
-def diagnose_orders(obs: Observations, params, source: str, extra: dict | None = None) -> tuple:
+def confirm_nonlinear(f, obs: Observations, params, speed_kmh: float | None = None) -> dict:
+    """The diagnosed model re-run on the nonlinear Exudyn fixed axle (rigs.fixed_axle, the single point
+    or the fitted ring) at one speed of the file (the highest, where the dynamics matter most), its
+    harmonic amplitudes against the linear model's. Without phases each order's phase is the fit's
+    reference: only amplitudes are compared."""
+    t0 = time.time()
+    i = int(np.argmax(obs.speeds_kmh)) if speed_kmh is None else int(np.argmin(np.abs(obs.speeds_kmh - speed_kmh)))
+    v = float(obs.speeds_kmh[i])
+    nu = fit_nonuniformity(f.terms, f.p)
+    body = RigidRing(ring_tyre(params, f.ring_hz), nu) if f.body == RING else None
+    law = ContactLaw(params, nu)
+    out = {"rig": f"Exudyn fixed axle, nonlinear contact law ({f.body})", "model": f.name, "speed_kmh": v,
+           "orders": list(obs.orders), "tolerance_rel": CONFIRM_REL}
+    try:
+        r = rig_phasors(law, params.Iw_nonuniformity_kgm2, v, obs.orders, body=body)
+    except Exception as exc:          # noqa: BLE001 - the linear diagnosis stands; the check says why not
+        return {**out, "status": "failed", "reason": f"{type(exc).__name__}: {exc}", "wall_s": round(time.time() - t0, 3)}
+    lin, non, worst = {}, {}, 0.0
+    for c, ch in enumerate(CHANNELS):
+        a_lin = np.abs(f.predicted[i, :, c])
+        a_non = np.abs(np.asarray(r[ch]))
+        lin[ch], non[ch] = a_lin.tolist(), a_non.tolist()
+        have = obs.present[i, :, c]
+        if have.any():
+            worst = max(worst, float(np.max(np.abs(a_non - a_lin)[have]) / max(float(np.max(a_lin[have])), 1e-12)))
+    ok = bool(r["converged"]) and worst <= CONFIRM_REL
+    return {**out, "linear_N": lin, "nonlinear_N": non, "max_relative_difference": worst,
+            "periodicity_error": r["periodicity_error"], "converged": bool(r["converged"]),
+            "status": "confirmed" if ok else "failed", "wall_s": round(time.time() - t0, 3)}
+
+
+def diagnose_orders(obs: Observations, params, source: str, extra: dict | None = None, *, car: bool = True,
+                    confirm: bool = True) -> tuple:
     """Selection, confidence, identifiability and prediction for any order observations:
     (summary for diagnosis.json, arrays for the figures)."""
     t0 = time.time()
@@ -97,9 +134,14 @@ def diagnose_orders(obs: Observations, params, source: str, extra: dict | None =
         "gain": {"residual_reduction": residual_reduction(base, ext, obs), "verified_by": "linear model",
                  "on": "every harmonic the file has (no held-out speeds: HSU tables have too few)"},
         "rules": {"practical_threshold_N": threshold, "selection": "forward selection, see diagnose/selection.py"},
-        "prediction": predict_fixed_axle(ext, law, params.Iw_nonuniformity_kgm2, obs.orders),
+        "prediction": predict_fixed_axle(ext, law, params.Iw_nonuniformity_kgm2, obs.orders, car=car),
         **(extra or {}),
     }
+    if confirm:
+        summary["confirmation"] = confirm_nonlinear(ext, obs, params)
+        c = summary["confirmation"]
+        if c["status"] == "confirmed":
+            summary["gain"]["verified_by"] = f"linear model; nonlinear fixed axle at {c['speed_kmh']:g} km/h"
     summary["discrepancy"] = _text(summary)
     arrays = {"speeds_kmh": obs.speeds_kmh, "orders": obs.orders, "measured": obs.values, "present": obs.present,
               "baseline": base.predicted, "extended": ext.predicted,
@@ -111,14 +153,14 @@ def diagnose_orders(obs: Observations, params, source: str, extra: dict | None =
     return summary, arrays
 
 
-def diagnose_hsu(table, tyre="bias_ply") -> tuple:
+def diagnose_hsu(table, tyre="bias_ply", *, car: bool = True, confirm: bool = True) -> tuple:
     """(summary, arrays) of an HSU table (formats.HSUTable)."""
     params = tyre if hasattr(tyre, "CFz_N_per_m") else load_tyre(tyre)
     obs = observations(table)
     extra = {"format": "hsu_table", "not_explained": {"LFV": lateral_report(table)},
              "unused_columns": list(table.unused_columns),
              "not_fitted": sorted({f"{f}_N (total peak-to-peak)" for s in table.speeds for f in s.total_pp_N})}
-    return diagnose_orders(obs, params, table.source, extra)
+    return diagnose_orders(obs, params, table.source, extra, car=car, confirm=confirm)
 
 
 def _text(s: dict) -> str:
@@ -131,6 +173,11 @@ def _text(s: dict) -> str:
     for r in s["rivals"]:
         words.append(f"Not separable: {r['chosen']} and {r['rival']} explain the data alike "
                      f"(BIC {r['bic_chosen']:.1f} vs {r['bic_rival']:.1f}); measure {r['separate_by']}.")
+    c = s.get("confirmation")
+    if c:
+        words.append(f"Nonlinear fixed axle at {c['speed_kmh']:g} km/h: {c['status']}" +
+                     (f" (harmonics within {100 * c['max_relative_difference']:.1f} % of the linear model's)."
+                      if "max_relative_difference" in c else f" ({c.get('reason', '')})."))
     words += s["identifiability"]
     lat = s.get("not_explained", {}).get("LFV")
     if lat:

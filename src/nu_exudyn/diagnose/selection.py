@@ -126,12 +126,18 @@ def select(obs: Observations, pl, threshold_N: float, causes=CAUSES) -> dict:
     orders = [n for j, n in enumerate(obs.orders) if obs.present[:, j, :].any()]
     base = fit(obs, pl, [(RUNOUT, n) for n in orders])
     current, steps, chosen = base, [], []
+    ring_tried = None
     for _ in range(MAX_MOVES):
         tried = []
         for mv in _moves(obs, current, causes, pl):
             terms, body = _with(current, mv)
-            # on the ring a term is screened at the current ring frequencies; the contenders are refitted
-            new = fit(obs, pl, terms, body, start=current, ring_search="held" if current.body == RING else "auto")
+            if mv == RING:
+                # the ring's frequencies profiled once; a later step starts from the ring tried before
+                new = fit(obs, pl, terms, body, start=ring_tried or current)
+                ring_tried = new
+            else:
+                # on the ring a term is screened at the current ring frequencies; the contenders are refitted
+                new = fit(obs, pl, terms, body, start=current, ring_search="held" if current.body == RING else "auto")
             tried.append((new.bic, mv, new))
         if current.body == RING and tried:
             top = min(b for b, _, _ in tried) + BIC_MARGIN + RIVAL_MARGIN
