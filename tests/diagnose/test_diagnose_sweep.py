@@ -76,7 +76,8 @@ def _hsu_wrong(tmp_path, rng, k, speeds, phases):
     tyre = _hsu_case(rng, kind)
     header, rows = hsu_rows(clean_phasors(tyre, speeds), noise_N=rng.uniform(0.5, 3.0), seed=k, phases=phases)
     d = diagnose_hsu(read_data(write(tmp_path / "hsu.csv", header, rows), "bias_ply"), "bias_ply")[0]
-    named = set(d["cause"].split("+")) | {r["rival"].split(" ")[0] for r in d["rivals"]}
+    # a cause not separable from a rival names every candidate: "a|b"
+    named = {c for part in d["cause"].split("+") for c in part.split("|")} | {r["rival"].split(" ")[0] for r in d["rivals"]}
     if kind == "none":
         return None if d["cause"] == "none" or d["verdict"] == "not separable" else (k, kind, d["cause"])
     if kind not in named or d["gain"]["residual_reduction"] < 0.5:

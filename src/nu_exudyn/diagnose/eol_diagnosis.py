@@ -123,6 +123,8 @@ def confirm_record(params, rec, orders, rr, cfza, rfv, ok) -> dict:
     X = np.asarray(r["Fz"])[js]
     y = np.asarray(rfv)[js]
     worst = float(np.max(np.abs(X - y)) / max(float(np.max(np.abs(y))), 1e-12))
+    if not math.isfinite(worst):
+        return {**out, "status": "failed", "reason": "the rig's harmonics are not finite", "wall_s": round(time.time() - t0, 3)}
     ok_all = bool(r["converged"]) and worst <= CONFIRM_REL
     return {**out, "measured_RFV_N": np.abs(y).tolist(), "nonlinear_RFV_N": np.abs(X).tolist(),
             "max_relative_difference": worst, "converged": bool(r["converged"]),

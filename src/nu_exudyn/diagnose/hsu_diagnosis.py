@@ -102,6 +102,8 @@ def confirm_nonlinear(f, obs: Observations, params, speed_kmh: float | None = No
         have = obs.present[i, :, c]
         if have.any():
             worst = max(worst, float(np.max(np.abs(a_non - a_lin)[have]) / max(float(np.max(a_lin[have])), 1e-12)))
+    if not math.isfinite(worst):
+        return {**out, "status": "failed", "reason": "the rig's harmonics are not finite", "wall_s": round(time.time() - t0, 3)}
     ok = bool(r["converged"]) and worst <= CONFIRM_REL
     return {**out, "linear_N": lin, "nonlinear_N": non, "max_relative_difference": worst,
             "periodicity_error": r["periodicity_error"], "converged": bool(r["converged"]),
