@@ -38,7 +38,7 @@ from scipy.stats import t as student_t
 from ..models.effects import RadialRunout, fitted_effects
 from ..models.effects.base import wrap_angle
 from ..models.linear import linearise_fixed_axle, order_phasors
-from ..models.linear_body import body_inputs, linearise_body_fixed_axle
+from ..models.linear_body import body_inputs, linearise_body_speeds
 from ..models.nonuniformity import Nonuniformity
 from ..models.tyre_body import RigidRing, residual_stiffness
 
@@ -193,7 +193,7 @@ def body_units(pl: Plant, f_hz: dict | None) -> dict:
             pl.ring_cache["inputs"] = {t: np.array([body_inputs(unit_nonuniformity(*t), om)[t[1]]
                                                     for om in pl.omega0]) for t in pl.unit}
         body = RigidRing(ring_tyre(pl.law.tyre, f_hz))
-        lins = [linearise_body_fixed_axle(body, v * KMH, pl.Iw) for v in pl.speeds_kmh]
+        lins = linearise_body_speeds(body, pl.speeds_kmh * KMH, pl.Iw)
         A = np.stack([lin.A for lin in lins])[:, None]                      # (speed, 1, m, m)
         om = np.outer(pl.omega0, pl.orders)[..., None, None]                # (speed, order, 1, 1)
         B = np.stack([lin.B for lin in lins])[:, None]

@@ -4,8 +4,9 @@ phases, at two or more speeds.
 RFV is the radial force (Fz, z up) and TFV the tangential force (Fx, forward) at the axle; harmonic k's
 peak-to-peak pp_k is 2 |X_k|. The in-plane model has no lateral force: LFV columns are reported as
 not explained, never fitted. Total peak-to-peak columns (RFV_N, ...) mix all harmonics and are listed,
-not fitted. The fit is linear (no Exudyn re-simulation: HSU speeds reach 240 km/h and the table has
-no time signal to compare a simulation with).
+not fitted. The fit is linear; the diagnosed model is then re-run once on the nonlinear Exudyn fixed axle
+at the table's highest speed (:func:`confirm_nonlinear`, ~0.2 s on the single point, ~2 s on the ring)
+and its harmonics compared with the linear model's (``confirmation``; ``gain.verified_by`` says which).
 """
 import math
 import time

@@ -13,7 +13,10 @@ Rivals: a move of the chosen model is *not separable* from another (of another c
 leaves the BIC within :data:`RIVAL_MARGIN`, or an rms residual within :data:`RIVAL_RMS_RATIO` of the
 chosen one's (the difference is the model-form error's luck), or reproduces the chosen model's own
 prediction to within the residual the chosen model leaves, or could not be fitted at all for too few
-values; the verdict names both and the measurement that separates them. With no admissible move the cause is ``none``.
+values; the verdict names both and the measurement that separates them, and the cause names every candidate
+of such a move ("a|b", :func:`cause_name`) instead of picking one. With no admissible move the cause is ``none``.
+Costs on the ring: its frequencies are profiled once (the ring move), a term on the ring is screened at
+the current frequencies and the contenders (BIC within the two margins of the best) refitted locally.
 """
 import numpy as np
 

@@ -52,6 +52,12 @@ def linearise_body_fixed_axle(body, V: float, Iw: float, r_nom: float | None = N
     """The body on the fixed axle linearised around free rolling of the uniform tyre (the body in its
     static position under Fz0, spinning with the rim): the contact law by central differences of
     ``contact_core``, the body's block and rim force as they are (both linear)."""
+    return linearise_body_speeds(body, (V,), Iw, r_nom)[0]
+
+
+def linearise_body_speeds(body, speeds_mps, Iw: float, r_nom: float | None = None) -> list:
+    """:func:`linearise_body_fixed_axle` at several speeds; the body's part (its block on the rim, the
+    rim force) is assembled once, only the contact's linearisation depends on the speed."""
     law = body.law
     c = law.constants
     tyre = law.tyre
@@ -67,25 +73,11 @@ def linearise_body_fixed_axle(body, V: float, Iw: float, r_nom: float | None = N
     for big, small in ((M, Mb), (K, Kb), (Dm, Db)):
         big[np.ix_(at, at)] += small[np.ix_(rows, rows)]
     ix, iz, ith = (idx[s] for s in body.contact_slots)
-    Om0 = V / law.re0_m
-    q_own, _ = body.static_state(tyre.Fz0_N, Om0)
+    q_own, _ = body.static_state(tyre.Fz0_N, 0.0)
     q0 = np.array([0.0, *q_own])
     # the ring's contact takes the whole tyre's stiffness variation scaled to the residual contact
     scale = getattr(law, "_cfza_scale", 1.0)
-
-    # contact Jacobian (Fx, Fz, du/dt, My) over its arguments (Omega, vx, r, u, rc, drc, cfz, dre)
-    a0 = np.array([Om0, V, r_nom + (q0[iz] if iz is not None else 0.0), 0.0, 0.0, 0.0, c.CFz0, 0.0])
-    h = np.array([1e-6 * max(Om0, 1.0), 1e-6 * max(V, 1.0), 1e-9, 1e-9, 1e-9, 1e-9, 1.0, 1e-9])
-    Jc = np.zeros((4, 8))
-    for k in range(8):
-        e = np.zeros(8)
-        e[k] = h[k]
-        Om, vx, r, u, rc, drc, cfz, dre = a0 + e
-        fp = contact_core(c, rc, drc, cfz, dre, Om, vx, r, u)
-        Om, vx, r, u, rc, drc, cfz, dre = a0 - e
-        fm = contact_core(c, rc, drc, cfz, dre, Om, vx, r, u)
-        Jc[:, k] = (np.array(fp) - np.array(fm)) / (2 * h[k])
-    # the contact's arguments in the state x = [q, v, u] and the inputs w
+    # the contact's arguments (Omega, vx, r, u, rc, drc, cfz, dre) in the state x = [q, v, u] and inputs w
     Sx = np.zeros((8, m))
     Sx[0, n + ith] = 1.0
     if ix is not None:
@@ -97,22 +89,14 @@ def linearise_body_fixed_axle(body, V: float, Iw: float, r_nom: float | None = N
     Sw[2, 0] = -1.0                       # z raises the deflection: r = r_nom - z
     Sw[4, 1] = Sw[5, 2] = Sw[7, 4] = 1.0
     Sw[6, 3] = scale
-    F_x = Jc[[0, 1, 3]] @ Sx              # (Fx, Fz, My) of the contact body
-    F_w = Jc[[0, 1, 3]] @ Sw
-    F_w[0, LOAD_SLOTS[0]] += 1.0          # the body load acts with the contact force on the same body
-    F_w[1, LOAD_SLOTS[1]] += 1.0
     P = np.zeros((n, 3))                  # (Fx, Fz, My) -> generalised forces of the rig's coordinates
     for k, i in enumerate((ix, iz, ith)):
         if i is not None:
             P[i, k] = 1.0
-    Minv = np.linalg.inv(M)
-    A = np.zeros((m, m))
-    A[:n, n:2 * n] = np.eye(n)
-    A[n:2 * n] = Minv @ (np.hstack([-K, -Dm, np.zeros((n, 1))]) + P @ F_x)
-    A[2 * n] = Jc[2] @ Sx
-    B = np.zeros((m, N_INPUTS))
-    B[n:2 * n] = Minv @ P @ F_w
-    B[2 * n] = Jc[2] @ Sw
+    MinvP = np.linalg.solve(M, P)
+    A0 = np.zeros((m, m))
+    A0[:n, n:2 * n] = np.eye(n)
+    A0[n:2 * n] = np.linalg.solve(M, np.hstack([-K, -Dm, np.zeros((n, 1))]))
     # the rim force is linear in (q, v, Fx, Fz): its columns from one call on unit arrays
     cols = 2 * n + 2
     Qb, Vb = np.zeros((len(idx), cols)), np.zeros((len(idx), cols))
@@ -122,9 +106,29 @@ def linearise_body_fixed_axle(body, V: float, Iw: float, r_nom: float | None = N
     fx, fz = np.zeros(cols), np.zeros(cols)
     fx[2 * n], fz[2 * n + 1] = 1.0, 1.0
     Y = np.array(body.rim_force(Qb, Vb, fx, fz), float)
-    C = np.hstack([Y[:, :2 * n], np.zeros((2, 1))]) + Y[:, 2 * n:] @ F_x[:2]
-    D = Y[:, 2 * n:] @ F_w[:2]
-    return LinearBodyAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0)
+    C0 = np.hstack([Y[:, :2 * n], np.zeros((2, 1))])
+    out = []
+    for V in speeds_mps:
+        Om0 = V / law.re0_m
+        a0 = np.array([Om0, V, r_nom + (q0[iz] if iz is not None else 0.0), 0.0, 0.0, 0.0, c.CFz0, 0.0])
+        h = np.array([1e-6 * max(Om0, 1.0), 1e-6 * max(V, 1.0), 1e-9, 1e-9, 1e-9, 1e-9, 1.0, 1e-9])
+        # (Fx, Fz, du/dt, My) over the contact's arguments; Python floats: the law is scalar code
+        f = [[contact_core(c, *a[4:], *a[:4]) for a in (a0 + sign * np.diag(h)).tolist()] for sign in (1.0, -1.0)]
+        Jc = (np.array(f[0]) - np.array(f[1])).T / (2 * h)
+        F_x = Jc[[0, 1, 3]] @ Sx          # (Fx, Fz, My) of the contact body
+        F_w = Jc[[0, 1, 3]] @ Sw
+        F_w[0, LOAD_SLOTS[0]] += 1.0      # the body load acts with the contact force on the same body
+        F_w[1, LOAD_SLOTS[1]] += 1.0
+        A = A0.copy()
+        A[n:2 * n] += MinvP @ F_x
+        A[2 * n] = Jc[2] @ Sx
+        B = np.zeros((m, N_INPUTS))
+        B[n:2 * n] = MinvP @ F_w
+        B[2 * n] = Jc[2] @ Sw
+        C = C0 + Y[:, 2 * n:] @ F_x[:2]
+        D = Y[:, 2 * n:] @ F_w[:2]
+        out.append(LinearBodyAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0))
+    return out
 
 
 def body_inputs(nonuniformity, Omega0: float) -> dict:
