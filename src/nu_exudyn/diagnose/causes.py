@@ -125,7 +125,6 @@ class Plant:
     Fz_scale_N_per_m: float          # CFz: the force of 1 m of runout at low speed
     law: object = None               # the contact law and wheel inertia (for the ring's responses)
     Iw: float = None
-    causes: tuple = ()
     ring_cache: dict = field(default_factory=dict, compare=False, repr=False)
 
 
@@ -154,7 +153,7 @@ def plant(law, Iw: float, speeds_kmh, orders, causes=CAUSES) -> Plant:
         for (c, n), arr in unit.items():
             arr[i] = order_phasors(lin, unit_nonuniformity(c, n), (n,))[0]
     f, z = ring_sheet(law.tyre)
-    return Plant(speeds_kmh, tuple(orders), om, unit, z, f, law.tyre.CFz_N_per_m, law, float(Iw), tuple(causes))
+    return Plant(speeds_kmh, tuple(orders), om, unit, z, f, law.tyre.CFz_N_per_m, law, float(Iw))
 
 
 def ring_bounds(pl: Plant, ch: str) -> tuple:
