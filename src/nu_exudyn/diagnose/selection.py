@@ -189,7 +189,9 @@ def cause_name(final: Fit, candidates) -> str:
         return CAUSES.index(c) if c in CAUSES else len(CAUSES)
     if not candidates:
         return final.name
-    return "+".join("|".join(sorted(alts, key=rank)) for alts in sorted(candidates, key=lambda a: rank(a[0])))
+    # one cause at several orders is named once, as in Fit.name
+    parts = dict.fromkeys("|".join(sorted(alts, key=rank)) for alts in sorted(candidates, key=lambda a: rank(a[0])))
+    return "+".join(parts)
 
 
 def _rivals(obs, pl, final: Fit, chosen) -> list:
