@@ -121,8 +121,7 @@ def test_speed_squared_and_resonance_not_separable_at_two_speeds(tmp_path):
         assert any({"mass_unbalance", "rigid_ring"} <= p for p in _parts(d)), d["cause"]
 
 
-@pytest.mark.parametrize("speeds", [(120.0, 240.0), THREE, pytest.param(SEVEN, marks=pytest.mark.slow)],
-                         ids=["2 speeds", "3 speeds", "7 speeds"])
+@pytest.mark.parametrize("speeds", [(120.0, 240.0), THREE, SEVEN], ids=["2 speeds", "3 speeds", "7 speeds"])
 def test_stiffness_from_high_speed_amplitudes_is_not_separable(tmp_path, speeds):
     """At 120-240 km/h the TFV of a runout and of an effective-radius variation scale alike, and without
     phases RFV cannot say how much is runout: runout + stiffness variation and runout + effective-radius

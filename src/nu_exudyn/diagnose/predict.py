@@ -36,7 +36,8 @@ def predict_fixed_axle(f: Fit, law, Iw: float, orders, speeds_kmh=CUSTOMER_SPEED
     F0 = predicted_phasors(f, pl)
     J = np.zeros(F0.shape + (len(x0),), complex)
     for k in range(len(x0)):
-        h = 1e-6 * max(abs(x0[k]), 1e-12)
+        # a ring frequency's step is larger: the ring's responses come from a finite-difference linearisation
+        h = (1e-4 if f.layout[k][0] in ("fz", "fx") else 1e-6) * max(abs(x0[k]), 1e-12)
         xp = x0.copy()
         xp[k] += h
         J[..., k] = (predicted_phasors(f, pl, xp) - F0) / h
