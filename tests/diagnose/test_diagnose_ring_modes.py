@@ -2,7 +2,8 @@
 independent ring truth (ring_truth.py: ring dynamics with fore-aft, vertical and twist freedom, a tyre
 sheet off by up to 10 %, higher runout harmonics, noise):
 * the linearised ring (models.linear_body) is the truth's ring linearised;
-* a shifted rotational (twist) mode is found through TFV;
+* a shifted rotational (twist) mode is found through TFV, and both ring frequencies' intervals are
+  honest (coverage over repeated noisy draws);
 * a speed-squared effect (mass unbalance) and a ring resonance told apart where the data allows (several
   orders over 3 or 7 speeds, with TFV) and declared not separable where it does not (H1 RFV at 2 speeds);
 * a radial stiffness variation from amplitudes only: not separable from an effective-radius variation at
@@ -158,3 +159,27 @@ def test_nonlinear_confirmation_can_fail(tmp_path):
     table = read_data(tmp_path / "hsu.csv", "bias_ply")
     c = confirm_nonlinear(wrong, observations(table), load_tyre("bias_ply"))
     assert c["status"] == "failed" and 0.1 < c["max_relative_difference"] < 0.3, c
+
+
+def test_ring_frequency_intervals_are_honest(tmp_path):
+    """Coverage over 30 noisy draws of one clean amplitude table (sheet exact, so that the model is right
+    up to the truth's nonlinearity): the 95 % intervals of both ring frequencies hold the truth 85-100 %
+    of the time."""
+    from nu_exudyn.diagnose.causes import RING, fit, plant
+    from nu_exudyn.diagnose.hsu_diagnosis import observations
+    from nu_exudyn.models.contact import ContactLaw
+    tyre = Tyre(runout=RUNOUT, ring=Ring().twist(1.7))
+    clean = clean_phasors(tyre, SEVEN)
+    params = load_tyre("bias_ply")
+    truth = {"ring_rotational_hz": tyre.ring.twist_hz(), "ring_vertical_hz": tyre.ring.vertical_hz(190000.0)}
+    hits = dict.fromkeys(truth, 0)
+    pl = None
+    for k in range(30):
+        header, rows = hsu_rows(clean, noise_N=2.0, seed=300 + k, phases=False)
+        obs = observations(read_data(write(tmp_path / "c.csv", header, rows), params))
+        pl = pl or plant(ContactLaw(params), params.Iw_nonuniformity_kgm2, obs.speeds_kmh, obs.orders)
+        ci = fit(obs, pl, [("runout", n) for n in (1, 2, 3)], RING).intervals()
+        for key, value in truth.items():
+            hits[key] += ci[key][0] <= value <= ci[key][1]
+    for key, n in hits.items():
+        assert 0.85 <= n / 30 <= 1.0, (key, n)
