@@ -40,7 +40,8 @@ def hit_rate(name: str, wrong: list, total: int) -> float:
 
 def _judge(d: dict, kind: str):
     """None if the diagnosis d got the hidden ``kind`` right, else what it said."""
-    named = set(d["cause"].split("+")) | {r["rival"].split(" ")[0] for r in d["rivals"]}
+    # a cause not separable from a rival names every candidate: "a|b"
+    named = {c for part in d["cause"].split("+") for c in part.split("|")} | {r["rival"].split(" ")[0] for r in d["rivals"]}
     if kind == "none":
         return None if d["cause"] == "none" or d["verdict"] == "not separable" else (kind, d["cause"])
     if kind not in named or d["gain"]["residual_reduction"] < 0.5:

@@ -13,7 +13,10 @@ Rivals: a move of the chosen model is *not separable* from another (of another c
 leaves the BIC within :data:`RIVAL_MARGIN`, or an rms residual within :data:`RIVAL_RMS_RATIO` of the
 chosen one's (the difference is the model-form error's luck), or reproduces the chosen model's own
 prediction to within the residual the chosen model leaves, or could not be fitted at all for too few
-values; the verdict names both and the measurement that separates them. With no admissible move the cause is ``none``.
+values; the verdict names both and the measurement that separates them, and the cause names every candidate
+of such a move ("a|b", :func:`cause_name`) instead of picking one. With no admissible move the cause is ``none``.
+Costs on the ring: its frequencies are profiled once (the ring move), a term on the ring is screened at
+the current frequencies and the contenders (BIC within the two margins of the best) refitted locally.
 """
 import numpy as np
 
@@ -34,6 +37,10 @@ SEPARATING = {
         "harmonics H2-H4 at speeds where n x the wheel's rotation frequency nears the ring modes (60-110 Hz "
         "vertical, 25-60 Hz rotational), or more speeds spread over the range (a resonance bends, a speed-squared "
         "growth does not), or a balancing-machine check of the wheel",
+    frozenset({"effective_radius_variation", "radial_stiffness_variation"}):
+        "the unloaded geometric radial runout (an end-of-line H{k}RR_mm record: RFV beyond CFz x runout is the "
+        "stiffness variation), or phases (H{k}RFV_phase_deg with H{k}TFV_phase_deg), or TFV at low speed (below "
+        "~60 km/h an effective-radius variation's TFV and the runout's differ in shape; above, they scale alike)",
     frozenset({"effective_radius_variation", "tangential_force_variation"}):
         "TFV at a low speed (an effective-radius variation's TFV grows with speed, a tread force does not)",
 }
@@ -59,11 +66,16 @@ def _with(base: Fit, move):
     return base.terms + (move,), base.body
 
 
-def _moves(obs: Observations, current: Fit, causes) -> list:
+def has_ring(pl) -> bool:
+    """The ring is a move only for a tyre set with a [rigid_ring] block (its mass and inertia)."""
+    return pl is None or pl.law is None or pl.law.tyre.rigid_ring is not None
+
+
+def _moves(obs: Observations, current: Fit, causes, pl=None) -> list:
     have = set(current.terms)
     orders = [n for j, n in enumerate(obs.orders) if obs.present[:, j, :].any()]
     out = [(c, n) for c in causes if c != RUNOUT for n in cause_orders(c, orders) if (c, n) not in have]
-    if current.body == SINGLE_POINT:
+    if current.body == SINGLE_POINT and has_ring(pl):
         out.append(RING)
     return out
 
@@ -101,6 +113,12 @@ def judge_move(obs, current: Fit, new: Fit, move, threshold_N: float) -> list:
     return reasons
 
 
+def _refit(obs, pl, current: Fit, mv, screened: Fit) -> tuple:
+    terms, body = _with(current, mv)
+    new = fit(obs, pl, terms, body, start=screened, ring_search="local")
+    return (new.bic, mv, new)
+
+
 def label(move) -> str:
     return RING if move == RING else f"{move[0]} H{move[1]}"
 
@@ -111,12 +129,22 @@ def select(obs: Observations, pl, threshold_N: float, causes=CAUSES) -> dict:
     orders = [n for j, n in enumerate(obs.orders) if obs.present[:, j, :].any()]
     base = fit(obs, pl, [(RUNOUT, n) for n in orders])
     current, steps, chosen = base, [], []
+    ring_tried = None
     for _ in range(MAX_MOVES):
         tried = []
-        for mv in _moves(obs, current, causes):
+        for mv in _moves(obs, current, causes, pl):
             terms, body = _with(current, mv)
-            new = fit(obs, pl, terms, body, start=current)
+            if mv == RING:
+                # the ring's frequencies profiled once; a later step starts from the ring tried before
+                new = fit(obs, pl, terms, body, start=ring_tried or current)
+                ring_tried = new
+            else:
+                # on the ring a term is screened at the current ring frequencies; the contenders are refitted
+                new = fit(obs, pl, terms, body, start=current, ring_search="held" if current.body == RING else "auto")
             tried.append((new.bic, mv, new))
+        if current.body == RING and tried:
+            top = min(b for b, _, _ in tried) + BIC_MARGIN + RIVAL_MARGIN
+            tried = [(f.bic, mv, f) if b > top else _refit(obs, pl, current, mv, f) for b, mv, f in tried]
         if not tried:
             break
         tried.sort(key=lambda t: t[0])
@@ -134,8 +162,36 @@ def select(obs: Observations, pl, threshold_N: float, causes=CAUSES) -> dict:
         chosen.append((mv, current, new, tried))
         current = new
     rivals = _rivals(obs, pl, current, chosen)
+    candidates = cause_candidates(chosen, rivals)
     return {"baseline": base, "extended": current, "steps": steps, "rivals": rivals,
-            "cause": current.name, "moves": [label(m) for m, *_ in chosen]}
+            "cause": cause_name(current, candidates), "candidates": candidates,
+            "moves": [label(m) for m, *_ in chosen]}
+
+
+def cause_candidates(chosen, rivals) -> list:
+    """Per chosen move, the causes the data cannot tell from it (itself first)."""
+    out = []
+    for mv, *_ in chosen:
+        alts = [_move_cause(mv)]
+        for r in rivals:
+            if r["chosen"] == label(mv):
+                c = r["rival"].split(" ")[0]
+                if c not in alts:
+                    alts.append(c)
+        out.append(alts)
+    return out
+
+
+def cause_name(final: Fit, candidates) -> str:
+    """The extended model's name, where a move the data cannot separate from a rival names every
+    candidate ("a|b"): a verdict of not separable picks none of them as the cause."""
+    def rank(c):
+        return CAUSES.index(c) if c in CAUSES else len(CAUSES)
+    if not candidates:
+        return final.name
+    # one cause at several orders is named once, as in Fit.name
+    parts = dict.fromkeys("|".join(sorted(alts, key=rank)) for alts in sorted(candidates, key=lambda a: rank(a[0])))
+    return "+".join(parts)
 
 
 def _rivals(obs, pl, final: Fit, chosen) -> list:
