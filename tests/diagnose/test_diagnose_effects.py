@@ -48,7 +48,8 @@ def clean(tyre, speeds=SPEEDS):
 
 def named(d: dict) -> set:
     """Causes the diagnosis names: chosen, or declared not separable from a chosen one."""
-    return set(d["cause"].split("+")) | {r["rival"].split(" ")[0] for r in d["rivals"]}
+    # a step not separable from its rival names both: "a|b"
+    return {c for part in d["cause"].split("+") for c in part.split("|")} | {r["rival"].split(" ")[0] for r in d["rivals"]}
 
 
 def within(d: dict, key: str, truth: float, rel=0.2) -> bool:

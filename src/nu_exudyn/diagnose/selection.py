@@ -196,7 +196,8 @@ def cause_name(final: Fit, candidates) -> str:
 
 def _rivals(obs, pl, final: Fit, chosen) -> list:
     """Moves that explain the data as well as a chosen one, in either of two senses:
-    * statistically: its BIC is within RIVAL_MARGIN of the chosen step's;
+    * statistically: its BIC is within RIVAL_MARGIN of the chosen step's, or (amplitudes only) its rms
+      residual within RIVAL_RMS_RATIO of the chosen one's;
     * structurally: fitted to the chosen model's own noise-free prediction, it reproduces it to within
       the residual the chosen model leaves on the data (so no measurement of this kind and quality
       could tell them apart, whatever the luck of the model-form error)."""
@@ -217,10 +218,16 @@ def _rivals(obs, pl, final: Fit, chosen) -> list:
                 out.append({**entry, "why": f"too few values ({new.n}) to fit {label(other)} ({new.k} parameters)"})
                 continue
             stat = bic_ <= after.bic + RIVAL_MARGIN and new.bic <= before.bic - BIC_MARGIN
-            close = rms_N(new, obs) <= RIVAL_RMS_RATIO * own
+            # the residual ratio stands in for model-form luck where amplitudes alone absorb it; with phases
+            # a 20 % larger residual over every complex value is a difference the BIC already weighs
+            close = not obs.phases and rms_N(new, obs) <= RIVAL_RMS_RATIO * own
             terms, body = _with(before, other)
             mimic = rms_N(fit(clean, pl, terms, body, start=new), clean)
-            if stat or close or mimic <= own:
+            # with phases a systematic difference of rms `mimic` over n values shows once n (mimic/own)^2
+            # passes the BIC margin (its chi-square against the residual level); amplitudes alone keep the
+            # stricter reading: hidden whenever it is below the residual
+            hidden = (new.n * (mimic / own) ** 2 <= RIVAL_MARGIN) if (obs.phases and own > 0) else mimic <= own
+            if stat or close or hidden:
                 out.append({**entry, "rival_rms_N": rms_N(new, obs), "rival_rms_on_chosen_prediction_N": mimic,
                             "why": "BIC within margin" if stat else ("residual as small" if close else
                                                                       "reproduces the chosen model's prediction")})
