@@ -28,8 +28,8 @@ HIDDEN = {
                                    {"cfza_N_per_m": 2.0e4, "cfza_phase_rad": 1.0}),
     "mass_unbalance": (Tyre(runout=RUNOUT, unbalance=0.01, unbalance_phase=2.0, sheet=SHEET, ring=Ring()),
                        {"unbalance_kgm": 0.01, "unbalance_phase_rad": 2.0}),
-    # Fx causes on the single point: the ring's twist (~35 Hz) would amplify H1 Fx by up to ~3x near
-    # 230 km/h, a mode the fit does not have yet (causes.ROTATIONAL_HELD_HZ; see the xfail below)
+    # Fx causes on the single point here; the ring's twist (~35 Hz, which amplifies H1 Fx up to ~3x near
+    # 230 km/h) is fitted since the rotational mode is: test_effective_radius_variation_under_the_ring_twist
     "effective_radius_variation": (Tyre(runout=RUNOUT, re_var=((1, 0.4e-3, -1.0),), sheet=SHEET),
                                    {"re_var_m": 0.4e-3, "re_var_phase_rad": -1.0}),
     "tangential_force_variation": (Tyre(runout=RUNOUT, ft=((1, 60.0, 0.5),), sheet=SHEET),
@@ -83,9 +83,9 @@ def test_hidden_effect_is_named_fitted_and_gains(tmp_path, cause):
     assert_found(d, cause, expected)
 
 
-@pytest.mark.xfail(strict=False, reason="open point: the fit has no ring twist mode (causes.ROTATIONAL_HELD_HZ); "
-                   "with the twist near H1 the effective-radius variation comes out ~25 % too large")
 def test_effective_radius_variation_under_the_ring_twist(tmp_path):
+    """The ring's twist (rotational mode, fitted in 25-60 Hz) near H1: without it the effective-radius
+    variation came out ~25 % too large."""
     tyre = Tyre(runout=RUNOUT, re_var=((1, 0.4e-3, -1.0),), sheet=SHEET, ring=Ring())
     d = diagnose(ts_truth.write(tmp_path / "ts.csv", clean(tyre), seed=1), "bias_ply", exudyn=False).summary
     assert_found(d, "effective_radius_variation", {"re_var_m": 0.4e-3, "re_var_phase_rad": -1.0})
