@@ -54,6 +54,7 @@ import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
+from .full_vehicle_start import onto_constraints, periodic_start, twin_applies
 from .steady import ORDERS, Periodicity, steady_point
 
 SETTLE_S = 4.0              # settling of the uniform rolling equilibrium (and of method="settle")
@@ -77,6 +78,7 @@ STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the stagge
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
 METHODS = ("solve", "settle")
+STARTS = ("twin", "equilibrium")   # solve: the twin's periodic solution on the equilibrium, or the equilibrium
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),
             "ax_mps2": ("ax", "mps2"), "ay_mps2": ("ay", "mps2"), "az_mps2": ("az", "mps2"),
@@ -172,15 +174,19 @@ class StraightRunRig:
 
     def __init__(self, tyre, nonuniformity, speed_kmh: float, case: str = "unloaded",
                  step_s: float = None, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
-                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL):
+                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL,
+                 start: str = "twin"):
         if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
             raise ValueError(f"speed_kmh must be > 0 for straight running, got {speed_kmh!r}")
         if method not in METHODS:
             raise ValueError(f"method {method!r}: expected one of {METHODS}")
+        if start not in STARTS:
+            raise ValueError(f"start {start!r}: expected one of {STARTS}")
         from ..vehicle.rolling_car import RollingCar
         self.car = RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case),
                               tyre_models={"fl": tyre_model})
         self.tyre, self.case, self.tyre_model, self.method = tyre, case, tyre_model, method
+        self.start_kind = start if twin_applies(tyre_model) else "equilibrium"
         self.law = self.car.tyres[self.car.nonuniform_corner].law
         self.speed_kmh, self.settle_s, self.keep_lane = float(speed_kmh), settle_s, keep_lane
         self.V = self.speed_kmh / 3.6
@@ -204,6 +210,10 @@ class StraightRunRig:
             return None, self.settle_s, self.V / self.law.re0_m
         state, Omega, self.shared_start_s, _ = rolling_equilibrium(self.speed_kmh, self.case, self.tyre,
                                                                    self.tyre_model, self.settle_s)
+        if self.start_kind == "twin":
+            from .full_vehicle_twin import linear_car
+            state = periodic_start(state, self.car, linear_car(self.tyre, self.case), self.speed_kmh,
+                                   self.car.nonuniformity)
         return state, 0.0, Omega
 
     def step_for(self, period_s: float) -> float:
@@ -287,7 +297,9 @@ class StraightRunRig:
         if drive is not None:
             drive = replace(drive, integral=float(z[k]), last_measurement=float(z[k + 1]))
         system = (q, v) + tuple(np.array(x, float) for x in state.system[2:])
-        return replace(state, system=system, tyres=tyres, drive=drive)
+        # an extrapolated state meets the (curved) constraints to first order only: projected, the first
+        # step after a jump does not ring (see full_vehicle_start.onto_constraints)
+        return onto_constraints(self.car.mbs, replace(state, system=system, tyres=tyres, drive=drive))
 
     def output_channels(self, states: dict) -> dict:
         return {stem: states[ch] for ch, (stem, _) in CHANNELS.items()}
@@ -298,12 +310,13 @@ class StraightRunRig:
 
 def straight_run(tyre, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = None,
                  settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
-                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL) -> dict:
+                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL,
+                 start: str = "twin") -> dict:
     """One operating point: scalars with units in their names (see the module docstring).
     ``tyre_model``: the tyre body (models.tyre_body) of the non-uniform front-left tyre; ``step_s``:
     None for the step from the physics; ``method``: "solve" or "settle" (module docstring)."""
     rig = StraightRunRig(tyre, nonuniformity, speed_kmh, case, step_s, settle_s, n_rev, keep_lane, tyre_model,
-                         method, tolerance)
+                         method, tolerance, start)
     st = steady_point(rig)
     out = st.scalars(ORDERS)
     for stem, unit in CHANNELS.values():

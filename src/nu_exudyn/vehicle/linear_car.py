@@ -142,6 +142,11 @@ class TwinAtSpeed:
 
     def response(self, omega: float, w: np.ndarray) -> np.ndarray:
         """Output phasors (in the order of ``OUTPUTS``) for the input phasor w at angular frequency omega."""
+        eta, s = self.state_response(omega, w)
+        return (self.Yq + 1j * omega * self.Yv - omega ** 2 * self.Ya) @ eta + self.Ys @ s + self.Yw @ w
+
+    def state_response(self, omega: float, w: np.ndarray) -> tuple:
+        """State phasors (eta, slip states s) of eq. 2 for the input phasor w at angular frequency omega."""
         r, m = self.Kn.shape[0], self.Ss.shape[0]
         A = np.zeros((r + m, r + m), complex)
         A[:r, :r] = -omega ** 2 * self.Mn + 1j * omega * self.Dn + self.Kn
@@ -150,8 +155,7 @@ class TwinAtSpeed:
         A[r:, r:] = 1j * omega * np.eye(m) - self.Ss
         b = np.concatenate([self.Rw @ w, self.Sw @ w])
         x = np.linalg.solve(A, b)
-        eta, s = x[:r], x[r:]
-        return (self.Yq + 1j * omega * self.Yv - omega ** 2 * self.Ya) @ eta + self.Ys @ s + self.Yw @ w
+        return x[:r], x[r:]
 
     def undamped_modes(self):
         """(frequencies [Hz], mode shapes in eta) of K, M alone (the slip states' forces are

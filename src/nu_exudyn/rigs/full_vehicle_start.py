@@ -1,0 +1,117 @@
+"""The full car's start on its periodic solution: the frequency-domain twin's order response, evaluated at
+the wheel angle where the run starts and laid onto the rolling equilibrium (issue 15, item 1).
+
+The twin (:mod:`~nu_exudyn.vehicle.linear_car`) is the same car linearised at the speed: for each order k
+of each effect its state phasors (eta_k, s_k) solve eq. 2 there (``TwinAtSpeed.state_response``), and the
+periodic response at the non-uniform wheel's angle phi is
+
+    q = q_eq + N^T sum_k Im(eta_k e^{i k phi}),   q' = q'_eq + N^T sum_k Im(i k Omega0 eta_k e^{i k phi}),
+    s = s_eq + sum_k Im(s_k e^{i k phi})
+
+(x = Im(X e^{i k phi}) is the twin's convention, ``full_vehicle_twin._row``; phi the spin coordinate the
+contact law reads). q_eq, q'_eq, s_eq are the uniform car's rolling equilibrium (:func:`.full_vehicle.
+rolling_equilibrium`), so the start carries the equilibrium's mean state (its cruise integrator, slip
+offsets, the Magic-Formula tyres' offsets) and the twin's periodic part on top: what is left to decay is
+the twin's error (nonlinearity, the cruise loop it lacks), not the whole response.
+
+The twin's coordinates are the rolling car's: :class:`~nu_exudyn.vehicle.linear_car.LinearCar` builds the
+same :class:`~nu_exudyn.vehicle.rolling_car.RollingCar` (single-point tyres on every corner), so its ODE2
+vector and tyre order are those of the nonlinear car; a car with another tyre body on the non-uniform
+corner (the rigid ring) has other coordinates and keeps the equilibrium start (:func:`twin_applies`).
+The start is then put back on the constraints (:func:`onto_constraints`): q_eq + N^T eta meets them to
+first order only, and the index-3 integrator closes the second-order rest (~1e-6 m for 1 mm of runout) in
+its first step, a jolt of ~800 N of hub Fx ringing at the step frequency that spoilt the first
+revolution; projected, the start's hub force is the twin's.
+"""
+from dataclasses import replace
+import math
+
+import exudyn as exu
+import numpy as np
+
+from ..vehicle.linear_car import effect_inputs
+from ..vehicle.solver import static_settings
+
+_CUR = exu.ConfigurationType.Current
+_EPS_Q = 1e-7            # [m, rad]: central differences of the constraint equations
+NEWTON_STEPS = 3         # Gauss-Newton steps of the projection (quadratic: ~1e-6 -> 1e-11 -> 1e-15)
+
+
+def twin_applies(tyre_model: str) -> bool:
+    """The twin linearises the single-point tyre on the non-uniform corner only."""
+    return tyre_model == "single_point"
+
+
+def state_phasors(twin, nonuniformity) -> dict:
+    """{order: (eta_k, s_k)} of the twin at its speed, every effect through its own inputs, summed."""
+    out = {}
+    for effect in nonuniformity.effects:
+        for k, w in effect_inputs(effect, twin.Omega0_radps).items():
+            eta, s = twin.state_response(k * twin.Omega0_radps, w)
+            e0, s0 = out.get(k, (0j, 0j))
+            out[k] = (e0 + eta, s0 + s)
+    return out
+
+
+def periodic_offsets(twin, N: np.ndarray, nonuniformity, phi: float):
+    """(dq, dq', ds) of the twin's periodic response at wheel angle ``phi`` [rad] (module docstring)."""
+    r, m = twin.Kn.shape[0], twin.Ss.shape[0]
+    eta, eta_t, s = np.zeros(r), np.zeros(r), np.zeros(m)
+    for k, (ek, sk) in state_phasors(twin, nonuniformity).items():
+        turn = np.exp(1j * k * phi)
+        eta += np.imag(ek * turn)
+        eta_t += np.imag(1j * k * twin.Omega0_radps * ek * turn)
+        s += np.imag(sk * turn)
+    return N.T @ eta, N.T @ eta_t, s
+
+
+def periodic_start(state, car, linear, speed_kmh: float, nonuniformity):
+    """``state`` (the uniform car's rolling equilibrium, a :class:`CarState` of ``car``) with the twin's
+    periodic response at the start's wheel angle added (module docstring). ``linear``: the
+    :class:`~nu_exudyn.vehicle.linear_car.LinearCar` of the same tyre set and load case."""
+    q = np.array(state.system[0], float)
+    v = np.array(state.system[1], float)
+    if q.size != linear.n or list(state.tyres) != list(linear.car.tyres):
+        raise ValueError("the twin's car has other coordinates than the car it should start")
+    tyre = car.tyres[car.nonuniform_corner]
+    car.mbs.Assemble()          # the ODE2 index map exists once the system is assembled
+    phi = float(q[car.mbs.GetNodeODE2Index(tyre.spin_node)])
+    twin = linear.at_speed(float(speed_kmh))
+    if not math.isclose(twin.Omega0_radps, float(v[car.mbs.GetNodeODE2Index(tyre.spin_node)]), rel_tol=0.05):
+        raise ValueError("the twin's wheel speed is not the equilibrium's")
+    dq, dv, ds = periodic_offsets(twin, linear.N, nonuniformity, phi)
+    tyres = {}
+    for i, (name, s) in enumerate(state.tyres.items()):
+        tyres[name] = tuple(float(x) + float(d) for x, d in zip(s, ds[2 * i:2 * i + 2]))
+    system = (q + dq, v + dv) + tuple(np.array(x, float) for x in state.system[2:])
+    return onto_constraints(car.mbs, replace(state, system=system, tyres=tyres))
+
+
+def onto_constraints(mbs, state):
+    """``state`` with its ODE2 coordinates moved onto the constraints g(q) = 0 (least-norm Gauss-Newton
+    steps) and its velocities onto C v = 0 (least-norm), C the constraint Jacobian (central differences
+    of Exudyn's algebraic equations: its own ``ComputeJacobianAE`` block carries a solver scale factor)."""
+    sd = mbs.systemData
+    mbs.Assemble()
+    sd.SetSystemState([list(map(float, x)) for x in state.system], configuration=exu.ConfigurationType.Initial)
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, static_settings())
+    n = solver.GetODE2size()
+    first = n + solver.GetODE1size()
+
+    def g(q):
+        sd.SetODE2Coordinates(list(map(float, q)), _CUR)
+        solver.ComputeAlgebraicEquations(mbs, False)
+        return np.array(solver.GetSystemResidual())[first:]
+
+    q = np.array(state.system[0], float)
+    C = np.zeros((solver.GetAEsize(), n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = _EPS_Q
+        C[:, j] = (g(q + e) - g(q - e)) / (2 * _EPS_Q)
+    for _ in range(NEWTON_STEPS):
+        q = q - np.linalg.lstsq(C, g(q), rcond=1e-10)[0]
+    v = np.array(state.system[1], float)
+    v = v - np.linalg.lstsq(C, C @ v, rcond=1e-10)[0]
+    return replace(state, system=(q, v) + tuple(state.system[2:]))
