@@ -20,6 +20,7 @@ from pathlib import Path
 from .errors import InputError
 
 DATA_ENV = "NU_EXUDYN_DATA"
+CACHE_ENV = "NU_EXUDYN_CACHE"
 ROOT_ENV = "NU_EXUDYN_ROOT"
 PACKAGED = "_data"
 
@@ -109,3 +110,28 @@ def using_data_dir(path):
             os.environ.pop(DATA_ENV, None)
         else:
             os.environ[DATA_ENV] = old
+
+
+def cache_dir() -> Path | None:
+    """The result cache's folder from ``NU_EXUDYN_CACHE`` (the pipeline sets it for its run, so worker
+    processes see it too), or None: lower layers (rigs) keep shared states on disk only when it is set."""
+    env = os.environ.get(CACHE_ENV)
+    return Path(env) if env else None
+
+
+@contextmanager
+def using_cache_dir(path):
+    """``NU_EXUDYN_CACHE`` = ``path`` (None: unchanged) for the duration: the pipeline's cache folder
+    made known to the rigs, through the environment for worker processes."""
+    if path is None:
+        yield
+        return
+    old = os.environ.get(CACHE_ENV)
+    os.environ[CACHE_ENV] = str(Path(path).resolve())
+    try:
+        yield
+    finally:
+        if old is None:
+            os.environ.pop(CACHE_ENV, None)
+        else:
+            os.environ[CACHE_ENV] = old

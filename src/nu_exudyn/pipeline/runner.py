@@ -8,6 +8,7 @@ import pandas as pd
 
 from ..output import atomic_dir, write_json
 from ..params.tyre import load_tyre
+from ..paths import using_cache_dir
 from ..studies import get_study, run_study
 from ..studies.kinds import kind_of
 from ..studies.run import study_summary
@@ -42,7 +43,9 @@ def run_cached(study, quick: bool, jobs=None, tyre=None, cache: ResultCache | No
     """
     params = load_tyre(tyre or study.tyre)
     stats = {}
-    df, wall, cached, key = _table(study, quick, jobs, tyre, cache, refresh, progress, inputs, stats)
+    # the rigs keep states shared across points (the car's rolling equilibria) in the same folder
+    with using_cache_dir(cache.root if cache is not None else None):
+        df, wall, cached, key = _table(study, quick, jobs, tyre, cache, refresh, progress, inputs, stats)
     # the kind's summary (resonances: eigen-analyses) is part of the entry when JSON brings it back as it was
     summary = stats.get("summary") or study_summary(study, df, params)
     summary.update({"study": study.name, "figure": study.figure, "title": study.title, "kind": study.kind,

@@ -54,10 +54,14 @@ import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
-from .full_vehicle_start import onto_constraints, periodic_start, twin_applies
-from .steady import ORDERS, Periodicity, steady_point
+from .full_vehicle_start import onto_constraints, periodic_start, shooting_step, twin_applies
+from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
-SETTLE_S = 4.0              # settling of the uniform rolling equilibrium (and of method="settle")
+SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
+EQUILIBRIUM_SETTLE_S = 1.0  # solve: settling of the uniform rolling equilibrium before its polish
+POLISH_ROUNDS = 3           # the equilibrium's extrapolation rounds (see _settle_and_polish)
+POLISH_CHUNKS = 6           # runs per round (RRE over 6 differences: the few slow modes the settling left)
+POLISH_CHUNK_S = 0.1        # [s] a run of the polish (the uniform car is stationary: any length is a period)
 MIN_WINDOW_S = 2.0          # method="settle" only
 N_REV = 2
 PERIODIC_TOL = 0.01         # the one tolerance of the car's points (issue 15): 1 % of peak-to-peak
@@ -78,6 +82,7 @@ STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the stagge
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
 METHODS = ("solve", "settle")
+SHOOTING_STEPS = 1          # twin start: Newton steps of the revolution map with the twin's Jacobian
 STARTS = ("twin", "equilibrium")   # solve: the twin's periodic solution on the equilibrium, or the equilibrium
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),
@@ -144,21 +149,127 @@ def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.in
 _EQUILIBRIA = {}
 
 
-def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float = SETTLE_S):
+def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float = EQUILIBRIUM_SETTLE_S,
+                        cache_dir=None):
     """The uniform car's rolling equilibrium at a speed: (CarState, front-left spin rate [rad/s],
-    simulated s, wall s), computed once per process for (speed, case, tyre set, front-left tyre body)."""
+    simulated s, wall s), computed once per process for (speed, case, tyre set, front-left tyre body)
+    and, with a cache folder (``cache_dir``, else ``NU_EXUDYN_CACHE``), once across processes
+    (:mod:`.equilibrium_store`: keyed by every input file, the step and the code)."""
+    from ..models.magic_formula import MagicFormulaTyre
     from ..params.tyre import load_tyre
+    from ..params.vehicle import load_vehicle
+    from ..paths import vehicle_dir
     from ..vehicle.rolling_car import RollingCar
+    from . import equilibrium_store as store
     params = load_tyre(tyre)
-    key = (round(float(speed_kmh), 9), case, params.content_hash, tyre_model, float(settle_s))
+    parts = store.key_parts(speed_kmh, case, params, tyre_model, settle_s, MAX_STEP_S, load_vehicle().source_file,
+                            vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE)
+    key = store.key_of(parts)
     if key not in _EQUILIBRIA:
-        car = RollingCar(case=case, tyre=params, preload=_preload(case), tyre_models={"fl": tyre_model})
-        res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+        root = store.store_root(cache_dir)
+        found = store.load(root, parts) if root is not None else None
+        if found is None:
+            car = RollingCar(case=case, tyre=params, preload=_preload(case), tyre_models={"fl": tyre_model})
+            found = _settle_and_polish(car, speed_kmh, settle_s)
+            if root is not None:
+                store.save(root, parts, *found)
         if len(_EQUILIBRIA) >= 32:
             _EQUILIBRIA.pop(next(iter(_EQUILIBRIA)))
-        _EQUILIBRIA[key] = (car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]),
-                            float(settle_s), float(res.meta["wall_s"]))
+        _EQUILIBRIA[key] = found
     return _EQUILIBRIA[key]
+
+
+def _settle_and_polish(car, speed_kmh: float, settle_s: float):
+    """(state, front-left spin rate, simulated s, wall s) of the uniform ``car`` at the speed: settled
+    for ``settle_s`` from the standstill car set to the speed, then :data:`POLISH_ROUNDS` rounds of
+    :data:`POLISH_CHUNKS` runs of :data:`POLISH_CHUNK_S`, each round ending in a reduced-rank
+    extrapolation of the chunk map to its fixed point (the uniform car's state is stationary, so any
+    chunk length is a period; see ``steady.rre``). What the settling leaves are a few slow modes (the
+    cruise loop, body pitch, the lightly damped longitudinal tyre loop at low speed); at 10 km/h 4 s of
+    settling left 0.9 N peak-to-peak of hub Fx a revolution, which alone spent 1 % of a 0.9 mm runout's
+    21 N for three revolutions of every point; 1 s and three rounds leave 0.014 N."""
+    res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+    sim, wall = float(settle_s), float(res.meta["wall_s"])
+    state, smap = car.get_state(), CarStateMap(car)
+    for _ in range(POLISH_ROUNDS):
+        zs = [smap.vector(state)]
+        for _ in range(POLISH_CHUNKS):
+            res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)
+            state = car.get_state()
+            zs.append(smap.vector(state))
+            sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
+        state = smap.with_vector(state, rre(zs))
+    res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)   # its spin rate, settled
+    sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
+    return car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]), sim, wall
+
+
+class CarStateMap:
+    """A :class:`~nu_exudyn.vehicle.rolling_car.CarState` of ``car`` as the vector the revolution map
+    (and the equilibrium's polish) iterates, and back."""
+
+    def __init__(self, car):
+        self.car = car
+        self._layout = None
+
+    def _index(self):
+        """(ODE2 indices of node x/y positions, of the chassis x/y, of spin angles) of the car."""
+        if self._layout is None:
+            mbs = self.car.mbs
+            mbs.Assemble()          # the coordinate map exists once the system is assembled
+            sysd = mbs.systemData
+            xy, spin = [], []
+            for i in range(sysd.NumberOfNodes()):
+                kind = mbs.GetNode(i)["nodeType"]
+                ltg = list(sysd.GetNodeLTGODE2(i)) if kind.startswith(("RigidBody", "1D")) else []
+                if kind.startswith("RigidBody"):
+                    xy.append(ltg[:2])
+                elif kind.startswith("1D"):
+                    spin.append(ltg[0])
+            chassis = list(sysd.GetNodeLTGODE2(self.car.builder.node(self.car.fv.chassis)))[:2]
+            self._layout = (np.array(xy, int), np.array(chassis, int), np.array(spin, int))
+        return self._layout
+
+    def vector(self, state) -> np.ndarray:
+        """Positions relative to the chassis (x, y), other coordinates but the spin angles, all
+        velocities, the slip states, the cruise integrator and its last speed."""
+        xy, chassis, spin = self._index()
+        q = np.array(state.system[0], float)
+        rel = q[xy] - q[chassis]
+        other = np.delete(q, np.concatenate([xy.ravel(), spin]))
+        tyres = np.concatenate([state.tyres[k] for k in sorted(state.tyres)])
+        d = state.drive
+        pid = [d.integral, d.last_measurement or 0.0] if d is not None else []
+        return np.concatenate([rel.ravel(), other, np.asarray(state.system[1], float), tyres, pid])
+
+    def with_vector(self, state, z):
+        """``state`` with the parts :meth:`vector` holds replaced by ``z`` (chassis position and
+        spin angles kept: the map does not depend on them)."""
+        from dataclasses import replace
+        xy, chassis, spin = self._index()
+        q = np.array(state.system[0], float)
+        n_xy = xy.size
+        rel = z[:n_xy].reshape(xy.shape)
+        others = np.setdiff1d(np.arange(q.size), np.concatenate([xy.ravel(), spin]))
+        n_other = others.size
+        base = q[chassis].copy()
+        q[others] = z[n_xy:n_xy + n_other]
+        q[xy] = base + rel
+        k = n_xy + n_other
+        v = z[k:k + len(state.system[1])]
+        k += len(state.system[1])
+        tyres = {}
+        for name in sorted(state.tyres):
+            m = len(state.tyres[name])
+            tyres[name] = tuple(float(x) for x in z[k:k + m])
+            k += m
+        drive = state.drive
+        if drive is not None:
+            drive = replace(drive, integral=float(z[k]), last_measurement=float(z[k + 1]))
+        system = (q, v) + tuple(np.array(x, float) for x in state.system[2:])
+        # an extrapolated state meets the (curved) constraints to first order only: projected, the first
+        # step after a jump does not ring (see full_vehicle_start.onto_constraints)
+        return onto_constraints(self.car.mbs, replace(state, system=system, tyres=tyres, drive=drive))
 
 
 class StraightRunRig:
@@ -173,7 +284,7 @@ class StraightRunRig:
     state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
 
     def __init__(self, tyre, nonuniformity, speed_kmh: float, case: str = "unloaded",
-                 step_s: float = None, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
+                 step_s: float = None, settle_s: float = None, n_rev: int = N_REV, keep_lane: bool = False,
                  tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL,
                  start: str = "twin"):
         if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
@@ -188,7 +299,9 @@ class StraightRunRig:
         self.tyre, self.case, self.tyre_model, self.method = tyre, case, tyre_model, method
         self.start_kind = start if twin_applies(tyre_model) else "equilibrium"
         self.law = self.car.tyres[self.car.nonuniform_corner].law
-        self.speed_kmh, self.settle_s, self.keep_lane = float(speed_kmh), settle_s, keep_lane
+        if settle_s is None:
+            settle_s = SETTLE_S if method == "settle" else EQUILIBRIUM_SETTLE_S
+        self.speed_kmh, self.settle_s, self.keep_lane = float(speed_kmh), float(settle_s), keep_lane
         self.V = self.speed_kmh / 3.6
         self.mode_hz = highest_mode_hz(tyre, tyre_model)
         self.fixed_step_s = step_s if step_s is not None else (MAX_STEP_S if method == "settle" else None)
@@ -201,7 +314,8 @@ class StraightRunRig:
         else:
             self.periodicity = Periodicity(tolerance=tolerance, force_floor_N=FORCE_FLOOR_N, n_rev=n_rev,
                                            min_window_s=MIN_WINDOW_S, detrend=True, max_extensions=MAX_EXTENSIONS)
-        self._layout = None
+        self.state_map = CarStateMap(self.car)
+        self.start_run_s, self.start_steps = 0.0, 0     # the twin start's shooting revolutions
 
     def start(self):
         """solve: the shared uniform rolling equilibrium, no settling, its front-left spin rate (the
@@ -210,10 +324,20 @@ class StraightRunRig:
             return None, self.settle_s, self.V / self.law.re0_m
         state, Omega, self.shared_start_s, _ = rolling_equilibrium(self.speed_kmh, self.case, self.tyre,
                                                                    self.tyre_model, self.settle_s)
+        self.start_run_s, self.start_steps = 0.0, 0
         if self.start_kind == "twin":
             from .full_vehicle_twin import linear_car
-            state = periodic_start(state, self.car, linear_car(self.tyre, self.case), self.speed_kmh,
-                                   self.car.nonuniformity)
+            linear = linear_car(self.tyre, self.case)
+            state = periodic_start(state, self.car, linear, self.speed_kmh, self.car.nonuniformity)
+            if SHOOTING_STEPS:
+                T = 2 * math.pi / Omega
+                T_step = T / significant_order(self.law.nonuniformity)
+                for _ in range(SHOOTING_STEPS):
+                    res = self.run(T, state, T_step)
+                    self.start_run_s += T
+                    self.start_steps += int(res.meta["steps"])
+                    state = shooting_step(self.car, linear, self.speed_kmh, state, res.meta["final_state"], T,
+                                          self.state_map._index())
         return state, 0.0, Omega
 
     def step_for(self, period_s: float) -> float:
@@ -241,65 +365,12 @@ class StraightRunRig:
         return Result(channels={**res.channels, "phi": phi}, units={**res.units, "phi": "rad"},
                       meta={**res.meta, "steps": int(len(res["time"])), "final_state": self.car.get_state()})
 
-    # ---- the state as a vector (the revolution map of steady's solve mode) ----
-    def _index(self, state):
-        """(ODE2 indices of node x/y positions, of the chassis x/y, of spin angles) of the car."""
-        if self._layout is None:
-            mbs = self.car.mbs
-            mbs.Assemble()          # the coordinate map exists once the system is assembled
-            sysd = mbs.systemData
-            xy, spin = [], []
-            for i in range(sysd.NumberOfNodes()):
-                kind = mbs.GetNode(i)["nodeType"]
-                ltg = list(sysd.GetNodeLTGODE2(i)) if kind.startswith(("RigidBody", "1D")) else []
-                if kind.startswith("RigidBody"):
-                    xy.append(ltg[:2])
-                elif kind.startswith("1D"):
-                    spin.append(ltg[0])
-            chassis = list(sysd.GetNodeLTGODE2(self.car.builder.node(self.car.fv.chassis)))[:2]
-            self._layout = (np.array(xy, int), np.array(chassis, int), np.array(spin, int))
-        return self._layout
-
+    # ---- the state as a vector (the revolution map of steady's solve mode): CarStateMap ----
     def state_vector(self, state) -> np.ndarray:
-        """Positions relative to the chassis (x, y), other coordinates but the spin angles, all
-        velocities, the slip states, the cruise integrator and its last speed."""
-        xy, chassis, spin = self._index(state)
-        q = np.array(state.system[0], float)
-        rel = q[xy] - q[chassis]
-        other = np.delete(q, np.concatenate([xy.ravel(), spin]))
-        tyres = np.concatenate([state.tyres[k] for k in sorted(state.tyres)])
-        d = state.drive
-        pid = [d.integral, d.last_measurement or 0.0] if d is not None else []
-        return np.concatenate([rel.ravel(), other, np.asarray(state.system[1], float), tyres, pid])
+        return self.state_map.vector(state)
 
     def with_state_vector(self, state, z):
-        """``state`` with the parts :meth:`state_vector` holds replaced by ``z`` (chassis position and
-        spin angles kept: the map does not depend on them)."""
-        from dataclasses import replace
-        xy, chassis, spin = self._index(state)
-        q = np.array(state.system[0], float)
-        n_xy = xy.size
-        rel = z[:n_xy].reshape(xy.shape)
-        others = np.setdiff1d(np.arange(q.size), np.concatenate([xy.ravel(), spin]))
-        n_other = others.size
-        base = q[chassis].copy()
-        q[others] = z[n_xy:n_xy + n_other]
-        q[xy] = base + rel
-        k = n_xy + n_other
-        v = z[k:k + len(state.system[1])]
-        k += len(state.system[1])
-        tyres = {}
-        for name in sorted(state.tyres):
-            m = len(state.tyres[name])
-            tyres[name] = tuple(float(x) for x in z[k:k + m])
-            k += m
-        drive = state.drive
-        if drive is not None:
-            drive = replace(drive, integral=float(z[k]), last_measurement=float(z[k + 1]))
-        system = (q, v) + tuple(np.array(x, float) for x in state.system[2:])
-        # an extrapolated state meets the (curved) constraints to first order only: projected, the first
-        # step after a jump does not ring (see full_vehicle_start.onto_constraints)
-        return onto_constraints(self.car.mbs, replace(state, system=system, tyres=tyres, drive=drive))
+        return self.state_map.with_vector(state, z)
 
     def output_channels(self, states: dict) -> dict:
         return {stem: states[ch] for ch, (stem, _) in CHANNELS.items()}
@@ -309,7 +380,7 @@ class StraightRunRig:
 
 
 def straight_run(tyre, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = None,
-                 settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
+                 settle_s: float = None, n_rev: int = N_REV, keep_lane: bool = False,
                  tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL,
                  start: str = "twin") -> dict:
     """One operating point: scalars with units in their names (see the module docstring).
@@ -333,7 +404,7 @@ def straight_run(tyre, nonuniformity, speed_kmh: float, case: str = "unloaded", 
     out.update({"az_body_amp_mps2": out["az_amp_mps2"], "wheel_frequency_Hz": rig.V / rig.law.re0_m / (2 * math.pi),
                 "speed_mean_kmh": float(np.mean(res["vx_mps"][window]) * 3.6),
                 "lateral_drift_m": float(res["y_m"][-1] - res["y_m"][0]),
-                "simulated_s": st.simulated_s, "steps": st.steps, "sim_per_wall": res.meta["sim_per_wall"],
+                "simulated_s": st.simulated_s + rig.start_run_s, "steps": st.steps + rig.start_steps, "sim_per_wall": res.meta["sim_per_wall"],
                 "step_s": rig.step_s, "shared_start_s": rig.shared_start_s, "solve_jumps": st.extensions})
     return out
 

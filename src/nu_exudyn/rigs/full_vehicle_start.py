@@ -115,3 +115,50 @@ def onto_constraints(mbs, state):
     v = np.array(state.system[1], float)
     v = v - np.linalg.lstsq(C, C @ v, rcond=1e-10)[0]
     return replace(state, system=(q, v) + tuple(state.system[2:]))
+
+
+def monodromy(twin, T: float) -> np.ndarray:
+    """The twin's state transition over T (x = [eta, eta', s], the homogeneous eq. 2: exp(A T))."""
+    from scipy.linalg import expm
+    r, m = twin.Kn.shape[0], twin.Ss.shape[0]
+    Minv = np.linalg.inv(twin.Mn)
+    A = np.zeros((2 * r + m, 2 * r + m))
+    A[:r, r:2 * r] = np.eye(r)
+    A[r:2 * r, :r] = -Minv @ twin.Kn
+    A[r:2 * r, r:2 * r] = -Minv @ twin.Dn
+    A[r:2 * r, 2 * r:] = Minv @ twin.Rs
+    A[2 * r:, :r] = twin.Sq
+    A[2 * r:, r:2 * r] = twin.Sv
+    A[2 * r:, 2 * r:] = twin.Ss
+    return expm(A * T)
+
+
+def shooting_step(car, linear, speed_kmh: float, before, after, T: float, layout):
+    """One Newton step of the revolution map P with the twin's Jacobian (issue 15 item 1's "then
+    shooting"): ``after`` = P(``before``) one period T later; d = P(z) - z in the twin's coordinates
+    (eta = N dq with the travel along x and the spin angles removed, eta' = N dq', the slip states;
+    ``layout``: ``CarStateMap``'s (body x/y, chassis x/y, spin) ODE2 indices); the fixed point z* = z + (I - Phi)^-1 d, applied to ``after`` as after + Phi (I - Phi)^-1 d.
+    Phi's unit multipliers (the cyclic coordinates: travel, heading, spin angles) are left out (least
+    squares), the cruise integrator (not in the twin) is left as it is. Returns the state projected
+    onto the constraints."""
+    twin = linear.at_speed(float(speed_kmh))
+    N = linear.N
+    q0, q1 = (np.array(s.system[0], float) for s in (before, after))
+    v0, v1 = (np.array(s.system[1], float) for s in (before, after))
+    xy, chassis, spin = layout
+    dq = q1 - q0
+    dq[xy[:, 0]] -= dq[chassis[0]]          # every body's x by the chassis's travel
+    dq[spin] = 0.0                          # cyclic: the map does not depend on them
+    ds = np.concatenate([np.subtract(after.tyres[n], before.tyres[n]) for n in after.tyres])
+    d = np.concatenate([N @ dq, N @ (v1 - v0), ds])
+    Phi = monodromy(twin, T)
+    I = np.eye(Phi.shape[0])
+    delta = Phi @ np.linalg.lstsq(I - Phi, d, rcond=1e-8)[0]
+    r = N.shape[0]
+    q, v = q1 + N.T @ delta[:r], v1 + N.T @ delta[r:2 * r]
+    tyres, k = {}, 2 * r
+    for name, s in after.tyres.items():
+        tyres[name] = tuple(float(x) + float(y) for x, y in zip(s, delta[k:k + len(s)]))
+        k += len(s)
+    system = (q, v) + tuple(np.array(x, float) for x in after.system[2:])
+    return onto_constraints(car.mbs, replace(after, system=system, tyres=tyres))

@@ -1,0 +1,153 @@
+"""The full car's solved periodic point: the twin start (rigs/full_vehicle_start.py) reaches the periodic
+state the equilibrium start reaches, and the rolling equilibria kept on disk (rigs/equilibrium_store.py)
+are served only for the inputs they were computed from."""
+import shutil
+
+import numpy as np
+import pytest
+
+from nu_exudyn.models.catalogue import named_nonuniformity
+from nu_exudyn.params.tyre import load_tyre
+from nu_exudyn.paths import vehicle_dir
+from nu_exudyn.rigs import equilibrium_store as store
+from nu_exudyn.rigs import full_vehicle as fv
+
+TYRE = "radial_vehicle"
+#: (speed, settling, polish rounds) of the shared equilibrium. Reduced: one low speed with a short
+#: equilibrium (the two starts share it, so what it leaves is the same for both); slow: the body-mode
+#: speeds with the default equilibrium
+REDUCED = ((20.0, 0.3, 1),)
+SLOW = ((5.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS), (10.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),
+        (40.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS))
+AMPLITUDE_TOL = 0.01
+
+
+def _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch):
+    """Both starts converge to the 1 % rule; the amplitudes (half peak-to-peak and first harmonic) of
+    hub Fz and Fx then agree within 1 %. The twin start needs no more revolutions than the equilibrium's."""
+    monkeypatch.setattr(fv, "POLISH_ROUNDS", rounds)
+    fv._EQUILIBRIA.clear()
+    tyre = load_tyre(TYRE)
+    nu = named_nonuniformity("runout", tyre, None)
+    old = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="equilibrium")
+    new = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="twin")
+    for row in (old, new):
+        assert row["converged"] and row["periodicity_error"] <= fv.PERIODIC_TOL
+    for col in ("Fz_amp_N", "Fx_amp_N", "Fz_h1_N", "Fx_h1_N"):
+        assert new[col] == pytest.approx(old[col], rel=AMPLITUDE_TOL), col
+    assert new["simulated_s"] <= old["simulated_s"] + 1e-9
+    fv._EQUILIBRIA.clear()
+
+
+@pytest.mark.parametrize("speed_kmh, settle_s, rounds", REDUCED)
+def test_twin_start_reaches_the_equilibrium_starts_amplitudes(speed_kmh, settle_s, rounds, monkeypatch):
+    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed_kmh, settle_s, rounds", SLOW)
+def test_twin_start_reaches_the_equilibrium_starts_amplitudes_slow(speed_kmh, settle_s, rounds, monkeypatch):
+    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch)
+
+
+def test_twin_start_meets_the_constraints(monkeypatch):
+    """The start (equilibrium + the twin's periodic part) is projected onto the constraints: Exudyn's
+    algebraic equations vanish there to round-off, and the periodic part is really added."""
+    import exudyn as exu
+    from nu_exudyn.rigs.full_vehicle_start import periodic_start
+    from nu_exudyn.rigs.full_vehicle_twin import linear_car
+    from nu_exudyn.vehicle.solver import static_settings
+    monkeypatch.setattr(fv, "POLISH_ROUNDS", 0)
+    fv._EQUILIBRIA.clear()
+    tyre = load_tyre(TYRE)
+    nu = named_nonuniformity("runout", tyre, None)
+    rig = fv.StraightRunRig(tyre, nu, 40.0, settle_s=0.05, start="equilibrium")
+    eq, _, _ = rig.start()
+    st = periodic_start(eq, rig.car, linear_car(tyre, "unloaded"), 40.0, nu)
+    mbs = rig.car.mbs
+    mbs.systemData.SetSystemState([list(map(float, x)) for x in st.system], configuration=exu.ConfigurationType.Initial)
+    solver = exu.MainSolverStatic()
+    solver.InitializeSolver(mbs, static_settings())
+    solver.ComputeAlgebraicEquations(mbs, False)
+    g = np.array(solver.GetSystemResidual())[solver.GetODE2size() + solver.GetODE1size():]
+    assert np.abs(g).max() < 1e-10
+    moved = np.abs(np.asarray(st.system[0]) - np.asarray(eq.system[0])).max()
+    assert moved > 1e-5          # ~0.1-1 mm for 0.9 mm runout
+    fv._EQUILIBRIA.clear()
+
+
+def _count_runs(monkeypatch):
+    from nu_exudyn.vehicle.rolling_car import RollingCar
+    calls = []
+    real = RollingCar.run
+
+    def counted(self, *a, **k):
+        calls.append(1)
+        return real(self, *a, **k)
+    monkeypatch.setattr(RollingCar, "run", counted)
+    return calls
+
+
+def test_rolling_equilibrium_is_kept_on_disk_and_invalidated_by_its_inputs(tmp_path, monkeypatch):
+    """Computed once into the cache folder, served from it by a fresh process (the in-memory copy
+    cleared), and computed again when the tyre file changes (a copy edited by one comment line)."""
+    tyre_file = tmp_path / "radial_copy.toml"
+    shutil.copyfile(vehicle_dir() / "tyres" / f"{TYRE}.toml", tyre_file)
+    cache = tmp_path / "cache"
+    monkeypatch.setattr(fv, "POLISH_ROUNDS", 0)
+    calls = _count_runs(monkeypatch)
+    fv._EQUILIBRIA.clear()
+    speed, settle = 30.0, 0.02
+    first = fv.rolling_equilibrium(speed, "unloaded", str(tyre_file), "single_point", settle, cache_dir=cache)
+    computed = len(calls)
+    assert computed and len(list((cache / store.SUBDIR).rglob("*.npz"))) == 1
+    fv._EQUILIBRIA.clear()                      # a new process: memory empty, disk kept
+    again = fv.rolling_equilibrium(speed, "unloaded", str(tyre_file), "single_point", settle, cache_dir=cache)
+    assert len(calls) == computed
+    for a, b in zip(first[0].system, again[0].system):
+        np.testing.assert_array_equal(a, b)
+    assert first[0].tyres == again[0].tyres and first[0].drive == again[0].drive and first[1:] == again[1:]
+    # another speed or settling time is another key
+    fv._EQUILIBRIA.clear()
+    fv.rolling_equilibrium(speed + 1.0, "unloaded", str(tyre_file), "single_point", settle, cache_dir=cache)
+    assert len(calls) == 2 * computed
+    # an edited tyre file: recomputed, never the stale entry
+    tyre_file.write_text(tyre_file.read_text() + "\n# edited\n")
+    fv._EQUILIBRIA.clear()
+    fv.rolling_equilibrium(speed, "unloaded", str(tyre_file), "single_point", settle, cache_dir=cache)
+    assert len(calls) == 3 * computed
+    fv._EQUILIBRIA.clear()
+
+
+def test_equilibrium_key_reads_every_input(tmp_path):
+    """The key moves with each file it reads (vehicle, tyre, Magic-Formula), the step, the settling and
+    the code; an entry recorded for other parts, or damaged, is not served."""
+    from nu_exudyn.vehicle.rolling_car import CarState
+    files = {}
+    for name, src in (("vehicle", vehicle_dir() / "bmw_e39.toml"),
+                      ("mf", vehicle_dir() / "tyres" / "Sedan_Pac02Tire.tir")):
+        files[name] = tmp_path / src.name
+        shutil.copyfile(src, files[name])
+    tyre = load_tyre(TYRE)
+
+    def parts(**change):
+        args = dict(speed_kmh=10.0, case="unloaded", tyre_params=tyre, tyre_model="single_point", settle_s=4.0,
+                    step_s=1e-3, vehicle_file=files["vehicle"], mf_file=files["mf"])
+        args.update(change)
+        return store.key_parts(**args)
+    base = parts()
+    keys = {store.key_of(base)}
+    for change in ({"step_s": 5e-4}, {"settle_s": 3.0}, {"speed_kmh": 10.5}, {"tyre_model": "rigid_ring"}):
+        keys.add(store.key_of(parts(**change)))
+    for name in ("vehicle", "mf"):
+        files[name].write_text(files[name].read_text() + "\n")
+        keys.add(store.key_of(parts()))
+    assert len(keys) == 7
+    assert base["code"] == store.code_hash() and len(base["code"]) == 16
+    state = CarState(system=(np.arange(3.0), np.ones(3), np.zeros(0)), tyres={"fl": (0.1, 0.2)}, drive=None)
+    root = tmp_path / "eq"
+    path = store.save(root, base, state, 8.0, 4.0, 1.5)
+    got = store.load(root, base)
+    assert got[1:] == (8.0, 4.0, 1.5) and got[0].tyres == {"fl": (0.1, 0.2)} and got[0].drive is None
+    path.write_bytes(path.read_bytes()[:40])          # a cut file
+    assert store.load(root, base) is None
