@@ -47,14 +47,13 @@ spin-slip loop: at 5 km/h a 1 ms step diverges slowly, 0.49 ms converges).
 the speed, a window of at least 2 s split into synchronously averaged halves after a joint trend
 removal, a 1 ms step) for comparison (bench/bench_full_vehicle_ch5.py); it is judged by the same rule.
 """
-from functools import lru_cache
 import math
 
 import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
-from .full_vehicle_start import onto_constraints, periodic_start, shooting_step, twin_applies
+from .full_vehicle_start import _preload, linear_car, onto_constraints, periodic_start, shooting_step, twin_applies
 from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
 SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
@@ -113,13 +112,6 @@ def lane_keeper(car, speed_mps, t_end_s):
         return follower.step(max(dt, 1e-6), line[0], state["x"], state["y"], state["yaw"], state["v"],
                              state["vy"], state["yaw_rate"])
     return steer
-
-
-@lru_cache(maxsize=4)
-def _preload(case):
-    """Strut preloads of the kerb position (K&C rig under the static load): once per process."""
-    from ..vehicle.assembly import FullVehicle
-    return FullVehicle(case=case).preload_N
 
 
 def highest_mode_hz(tyre, tyre_model: str) -> float:
@@ -326,7 +318,6 @@ class StraightRunRig:
                                                                    self.tyre_model, self.settle_s)
         self.start_run_s, self.start_steps = 0.0, 0
         if self.start_kind == "twin":
-            from .full_vehicle_twin import linear_car
             linear = linear_car(self.tyre, self.case)
             state = periodic_start(state, self.car, linear, self.speed_kmh, self.car.nonuniformity)
             if SHOOTING_STEPS:

@@ -24,6 +24,7 @@ its first step, a jolt of ~800 N of hub Fx ringing at the step frequency that sp
 revolution; projected, the start's hub force is the twin's.
 """
 from dataclasses import replace
+from functools import lru_cache
 import math
 
 import exudyn as exu
@@ -35,6 +36,21 @@ from ..vehicle.solver import static_settings
 _CUR = exu.ConfigurationType.Current
 _EPS_Q = 1e-7            # [m, rad]: central differences of the constraint equations
 NEWTON_STEPS = 3         # Gauss-Newton steps of the projection (quadratic: ~1e-6 -> 1e-11 -> 1e-15)
+
+
+@lru_cache(maxsize=4)
+def _preload(case):
+    """Strut preloads of the kerb position (K&C rig under the static load): once per process."""
+    from ..vehicle.assembly import FullVehicle
+    return FullVehicle(case=case).preload_N
+
+
+@lru_cache(maxsize=4)
+def linear_car(tyre, case: str = "unloaded"):
+    """The twin's linearisable car for a tyre set and load case, built once per process (~1-5 s): the
+    one copy the twin's rows (``full_vehicle_twin``) and the twin start share."""
+    from ..vehicle.linear_car import LinearCar
+    return LinearCar(tyre=tyre, case=case, preload=_preload(case))
 
 
 def twin_applies(tyre_model: str) -> bool:

@@ -10,25 +10,18 @@ non-uniformity has), plus the twin's own modal frequencies and the lift-off flag
 contact force's dynamic part would take it below zero (its amplitude exceeds the static load), where a
 linear model stops describing the car.
 """
-from functools import lru_cache
 import math
 import time
 
 import numpy as np
 import pandas as pd
 
-from ..vehicle.linear_car import OUTPUTS, LinearCar, effect_inputs
-from .full_vehicle import _preload
+from ..vehicle.linear_car import OUTPUTS, effect_inputs
+from .full_vehicle_start import linear_car    # built once per process, shared with the twin start
 from .steady import ORDERS
 
 MODEL = "full_vehicle_twin"
 SYNTH_POINTS = 1024          # per revolution: resolves the catalogue's sampled profiles (<= order 64)
-
-
-@lru_cache(maxsize=4)
-def linear_car(tyre, case: str = "unloaded") -> LinearCar:
-    """The linearisable car for a tyre set and load case, built once per process (~1-5 s)."""
-    return LinearCar(tyre=tyre, case=case, preload=_preload(case))
 
 
 def order_phasors(twin, nonuniformity) -> dict:
