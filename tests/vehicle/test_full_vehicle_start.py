@@ -120,29 +120,30 @@ def test_rolling_equilibrium_is_kept_on_disk_and_invalidated_by_its_inputs(tmp_p
 
 
 def test_equilibrium_key_reads_every_input(tmp_path):
-    """The key moves with each file it reads (vehicle, tyre, Magic-Formula), the step, the settling and
+    """The key moves with each file it reads (vehicle, damper curve, Magic-Formula), the step, the settling and
     the code; an entry recorded for other parts, or damaged, is not served."""
     from nu_exudyn.vehicle.rolling_car import CarState
     files = {}
     for name, src in (("vehicle", vehicle_dir() / "bmw_e39.toml"),
-                      ("mf", vehicle_dir() / "tyres" / "Sedan_Pac02Tire.tir")):
+                      ("mf", vehicle_dir() / "tyres" / "Sedan_Pac02Tire.tir"),
+                      ("damper", vehicle_dir() / "dampers" / "front_mcpherson.csv")):
         files[name] = tmp_path / src.name
         shutil.copyfile(src, files[name])
     tyre = load_tyre(TYRE)
 
     def parts(**change):
         args = dict(speed_kmh=10.0, case="unloaded", tyre_params=tyre, tyre_model="single_point", settle_s=4.0,
-                    step_s=1e-3, vehicle_file=files["vehicle"], mf_file=files["mf"])
+                    step_s=1e-3, vehicle_file=files["vehicle"], mf_file=files["mf"], damper_files=[files["damper"]])
         args.update(change)
         return store.key_parts(**args)
     base = parts()
     keys = {store.key_of(base)}
     for change in ({"step_s": 5e-4}, {"settle_s": 3.0}, {"speed_kmh": 10.5}, {"tyre_model": "rigid_ring"}):
         keys.add(store.key_of(parts(**change)))
-    for name in ("vehicle", "mf"):
+    for name in ("vehicle", "mf", "damper"):
         files[name].write_text(files[name].read_text() + "\n")
         keys.add(store.key_of(parts()))
-    assert len(keys) == 7
+    assert len(keys) == 8
     assert base["code"] == store.code_hash() and len(base["code"]) == 16
     state = CarState(system=(np.arange(3.0), np.ones(3), np.zeros(0)), tyres={"fl": (0.1, 0.2)}, drive=None)
     root = tmp_path / "eq"

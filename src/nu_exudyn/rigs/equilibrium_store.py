@@ -4,8 +4,8 @@
 the one cost of a full-vehicle point that the twin start does not remove, and every process (each worker
 of a ``--jobs`` run, each ``nu-report`` run) paid it again. Here it is stored once per key.
 
-The key hashes (canonical JSON) everything the equilibrium reads: the vehicle file, the tyre file (its
-content hash), the Magic-Formula file, the load case, the front-left tyre body, the speed, the step, the
+The key hashes (canonical JSON) everything the equilibrium reads: the vehicle file and its damper
+curves, the tyre file (its content hash), the Magic-Formula file, the load case, the front-left tyre body, the speed, the step, the
 settling time, the source of the code that computes it (``vehicle/``, ``models/``, ``params/``,
 ``driver/`` and the full-vehicle rig modules) and the Exudyn and numpy versions: a change of any of them
 is a new key, so a stale entry is never served (it stays on disk until the cache folder is cleared).
@@ -50,11 +50,14 @@ def _file_hash(path) -> str:
 
 
 def key_parts(speed_kmh: float, case: str, tyre_params, tyre_model: str, settle_s: float, step_s: float,
-              vehicle_file, mf_file) -> dict:
+              vehicle_file, mf_file, damper_files=()) -> dict:
+    """Everything an equilibrium reads (module docstring); ``damper_files``: the damper curves the
+    vehicle's struts look up."""
     import exudyn
     return {"speed_kmh": float(speed_kmh), "case": case, "tyre": tyre_params.content_hash,
             "tyre_model": tyre_model, "settle_s": float(settle_s), "step_s": float(step_s),
-            "vehicle": _file_hash(vehicle_file), "magic_formula": _file_hash(mf_file), "code": code_hash(),
+            "vehicle": _file_hash(vehicle_file), "magic_formula": _file_hash(mf_file),
+            "dampers": {Path(f).name: _file_hash(f) for f in sorted(damper_files)}, "code": code_hash(),
             "exudyn": exudyn.__version__, "numpy": np.__version__}
 
 

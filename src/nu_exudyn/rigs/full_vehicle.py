@@ -155,7 +155,8 @@ def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, sett
     from . import equilibrium_store as store
     params = load_tyre(tyre)
     parts = store.key_parts(speed_kmh, case, params, tyre_model, settle_s, MAX_STEP_S, load_vehicle().source_file,
-                            vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE)
+                            vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
+                            sorted((vehicle_dir() / "dampers").glob("*.csv")))
     key = store.key_of(parts)
     if key not in _EQUILIBRIA:
         root = store.store_root(cache_dir)
