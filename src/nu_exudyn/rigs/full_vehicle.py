@@ -12,27 +12,37 @@ the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other 
 **The periodic state is solved, not waited for** (issue 15; ``method="solve"``, the default):
 
 1. the uniform car's rolling equilibrium at the speed (same case, tyre set and front-left tyre body, no
-   non-uniformity) is computed once per process (:func:`rolling_equilibrium`) by settling the car from
-   its standstill equilibrium with every body set to the speed. It is a steady state (a relative
-   equilibrium: the car's lateral CoG offset makes it turn by ~1e-3 rad/s, which does not change the
-   wheel loads), so the slow body, cruise-control and yaw transients of the start are paid once per
-   speed and shared by every non-uniformity, phase and profile at that speed;
-2. each point starts from that state with its non-uniformity switched on (:class:`CarState`: Exudyn's
-   system state plus the staggered tyre states and the cruise integrator). What is left is the response
-   to switching the non-uniformity on, of the size of the periodic response itself;
+   non-uniformity; :func:`rolling_equilibrium`): the car settled for :data:`EQUILIBRIUM_SETTLE_S` from
+   its standstill equilibrium with every body set to the speed, then polished by reduced-rank
+   extrapolation over short runs (:func:`_settle_and_polish`: the slow cruise, pitch and longitudinal
+   tyre-loop transients removed, not waited for). It is a steady state (a relative equilibrium: the
+   car's lateral CoG offset makes it turn by ~1e-3 rad/s, which does not change the wheel loads), shared
+   by every non-uniformity, phase and profile at that speed: once per process, and once across processes
+   and runs in the cache folder (:mod:`.equilibrium_store`, keyed by every file and the code it reads);
+2. each point starts on the frequency-domain twin's periodic solution (:mod:`.full_vehicle_start`): the
+   linear car's order response at the start's wheel angle laid onto that equilibrium and projected onto
+   the constraints, then one Newton (shooting) step of the revolution map with the twin's monodromy
+   matrix as its Jacobian (:data:`SHOOTING_STEPS`; the revolution it costs is counted in the point's
+   ``simulated_s``). What is left is the twin's error (nonlinearity, the cruise loop it lacks); a tyre
+   body the twin does not linearise (the rigid ring) starts from the equilibrium (``start=
+   "equilibrium"``, the earlier start, kept for comparison);
 3. :func:`~.steady.steady_point` in solve mode runs one revolution at a time (the car can continue a
    run), applies the rule to the last two revolutions, and every few revolutions that miss it jumps the
-   state by reduced-rank extrapolation of the revolution map (``state_vector``: the ODE2 coordinates
+   state by reduced-rank extrapolation of the revolution map (:class:`CarStateMap`: the ODE2 coordinates
    with positions relative to the chassis and without the spin angles, which are cyclic, all velocities,
-   the slip states and the cruise integrator) — see :mod:`.steady`;
+   the slip states and the cruise integrator; a jump is projected onto the constraints) — see
+   :mod:`.steady`;
 4. the window is two revolutions, compared without trend removal: a periodic state needs none, and the
    rule is the one of every rig, at :data:`PERIODIC_TOL` = 1 %; a point that misses it within
    ``max_revolutions`` is reported failed with the error it reached.
 
-Why not Newton/harmonic balance: the car's state has ~330 components and the time integration is the
-only evaluator of its equations (staggered tyres in Python, constraints), so a Jacobian costs hundreds of
-revolutions; the transient left after step 2 lives in a handful of slow modes, which is what step 3
-removes cheaply. A linear periodic start (the frequency-domain twin) can replace step 2's start later.
+Why not a full Newton or harmonic balance on the nonlinear car: its state has ~160 coordinates plus
+velocities and slip states, and the time integration is the only evaluator of its equations (staggered
+tyres in Python, constraints), so an exact Jacobian costs hundreds of revolutions; the twin gives an
+approximate one for free, and what it misses lives in a few slow modes, which step 3 removes. Measured
+(bench/bench_full_vehicle_ch5.py): at 80 km/h the point takes 4 revolutions (1 shooting + 3), at 10 km/h
+also 4, where the first check after the shot misses 1 % on hub Fx (3.4 %: orders 2-3 and the
+wheel-hop band, the nonlinear car's own content that the linear twin does not predict).
 
 **The step from the physics** (:func:`car_step`): at most 1 ms, at least :data:`STEPS_PER_ORDER`
 steps in the period of the highest significant order of the profile (``steady.significant_order``: a

@@ -35,6 +35,7 @@ from ..vehicle.solver import static_settings
 
 _CUR = exu.ConfigurationType.Current
 _EPS_Q = 1e-7            # [m, rad]: central differences of the constraint equations
+UNIT_MULTIPLIER = 0.05   # singular values of I - Phi below this are not inverted (see shooting_step)
 NEWTON_STEPS = 3         # Gauss-Newton steps of the projection (quadratic: ~1e-6 -> 1e-11 -> 1e-15)
 
 
@@ -153,10 +154,10 @@ def shooting_step(car, linear, speed_kmh: float, before, after, T: float, layout
     """One Newton step of the revolution map P with the twin's Jacobian (issue 15 item 1's "then
     shooting"): ``after`` = P(``before``) one period T later; d = P(z) - z in the twin's coordinates
     (eta = N dq with the travel along x and the spin angles removed, eta' = N dq', the slip states;
-    ``layout``: ``CarStateMap``'s (body x/y, chassis x/y, spin) ODE2 indices); the fixed point z* = z + (I - Phi)^-1 d, applied to ``after`` as after + Phi (I - Phi)^-1 d.
-    Phi's unit multipliers (the cyclic coordinates: travel, heading, spin angles) are left out (least
-    squares), the cruise integrator (not in the twin) is left as it is. Returns the state projected
-    onto the constraints."""
+    ``layout``: ``CarStateMap``'s (body x/y, chassis x/y, spin) ODE2 indices); the fixed point
+    z* = z + (I - Phi)^-1 d, applied to ``after`` as after + Phi (I - Phi)^-1 d. Phi's unit multipliers
+    (the cyclic coordinates: travel, heading, spin angles) are left out; the slip states and the cruise
+    integrator (not in the twin) are left as they are. Returns the state projected onto the constraints."""
     twin = linear.at_speed(float(speed_kmh))
     N = linear.N
     q0, q1 = (np.array(s.system[0], float) for s in (before, after))
@@ -169,12 +170,16 @@ def shooting_step(car, linear, speed_kmh: float, before, after, T: float, layout
     d = np.concatenate([N @ dq, N @ (v1 - v0), ds])
     Phi = monodromy(twin, T)
     I = np.eye(Phi.shape[0])
-    delta = Phi @ np.linalg.lstsq(I - Phi, d, rcond=1e-8)[0]
+    # multipliers within UNIT_MULTIPLIER of 1 (the cyclic coordinates, and the twin's slow lateral drift
+    # mode, 1.002 at 10 km/h) are left out: no correction along them
+    U, sv, Vt = np.linalg.svd(I - Phi)
+    keep = sv > UNIT_MULTIPLIER
+    delta = Phi @ (Vt[keep].T @ ((U[:, keep].T @ d) / sv[keep]))
     r = N.shape[0]
     q, v = q1 + N.T @ delta[:r], v1 + N.T @ delta[r:2 * r]
-    tyres, k = {}, 2 * r
-    for name, s in after.tyres.items():
-        tyres[name] = tuple(float(x) + float(y) for x, y in zip(s, delta[k:k + len(s)]))
-        k += len(s)
+    # the slip states are left as the run ended them: they follow the wheel within sigma / V, and the
+    # car's staggered slip update is not the twin's continuous one at low speed (correcting them, the
+    # first check after the step at 10 km/h missed by 3.4 % on hub Fx; left alone, 1.2 %)
+    tyres = dict(after.tyres)
     system = (q, v) + tuple(np.array(x, float) for x in after.system[2:])
     return onto_constraints(car.mbs, replace(after, system=system, tyres=tyres))
