@@ -22,6 +22,12 @@ The start is then put back on the constraints (:func:`onto_constraints`): q_eq +
 first order only, and the index-3 integrator closes the second-order rest (~1e-6 m for 1 mm of runout) in
 its first step, a jolt of ~800 N of hub Fx ringing at the step frequency that spoilt the first
 revolution; projected, the start's hub force is the twin's.
+
+Then shooting (:func:`shooting_step`): one revolution from that start, and a Newton step of the
+revolution map with the twin's monodromy matrix (:func:`monodromy`) as its Jacobian. Measured on 0.9 mm
+runout: at 80 km/h the first check after it passes (4 revolutions in all, against 8 from the bare
+equilibrium); at 10 km/h the first check misses on hub Fx (1.2 %, orders 2-3 and the wheel-hop band:
+the nonlinear car's own content), so the point takes 4 revolutions there too (5 from the equilibrium).
 """
 from dataclasses import replace
 from functools import lru_cache
