@@ -25,7 +25,7 @@ revolution; projected, the start's hub force is the twin's.
 
 Then shooting (:func:`shooting_step`): one revolution from that start, and a Newton step of the
 revolution map with the twin's monodromy matrix (:func:`monodromy`) as its Jacobian. Measured on 0.9 mm
-runout: at 80 km/h the first check after it passes (4 revolutions in all, against 8 from the bare
+runout: at 80 km/h the first check after it passes (4 revolutions in all, against 7-8 from the bare
 equilibrium); at 10 km/h the first check misses on hub Fx (1.2 %, orders 2-3 and the wheel-hop band:
 the nonlinear car's own content), so the point takes 4 revolutions there too (5 from the equilibrium).
 """
