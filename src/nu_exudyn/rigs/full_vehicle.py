@@ -67,7 +67,7 @@ from .full_vehicle_start import _preload, linear_car, onto_constraints, periodic
 from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
 SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
-EQUILIBRIUM_SETTLE_S = 1.0  # solve: settling of the uniform rolling equilibrium before its polish
+EQUILIBRIUM_SETTLE_S = 0.5  # solve: settling of the uniform rolling equilibrium before its polish
 POLISH_ROUNDS = 3           # the equilibrium's extrapolation rounds (see _settle_and_polish)
 POLISH_CHUNKS = 6           # runs per round (RRE over 6 differences: the few slow modes the settling left)
 POLISH_CHUNK_S = 0.1        # [s] a run of the polish (the uniform car is stationary: any length is a period)
@@ -190,7 +190,8 @@ def _settle_and_polish(car, speed_kmh: float, settle_s: float):
     chunk length is a period; see ``steady.rre``). What the settling leaves are a few slow modes (the
     cruise loop, body pitch, the lightly damped longitudinal tyre loop at low speed); at 10 km/h 4 s of
     settling left 0.9 N peak-to-peak of hub Fx a revolution, which alone spent 1 % of a 0.9 mm runout's
-    21 N for three revolutions of every point; 1 s and three rounds leave 0.014 N."""
+    21 N for three revolutions of every point; 0.5 s and three rounds leave 0.015 N (5 km/h: 0.016 N of
+    Fx, 0.023 N of Fz; two rounds left 0.25 N of Fz there)."""
     res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
     sim, wall = float(settle_s), float(res.meta["wall_s"])
     state, smap = car.get_state(), CarStateMap(car)
