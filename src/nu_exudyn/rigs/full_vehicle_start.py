@@ -35,6 +35,8 @@ import math
 
 import exudyn as exu
 import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.linalg import lsqr
 
 from ..vehicle.linear_car import effect_inputs
 from ..vehicle.solver import static_settings
@@ -133,10 +135,16 @@ def onto_constraints(mbs, state):
         e = np.zeros(n)
         e[j] = _EPS_Q
         C[:, j] = (g(q + e) - g(q - e)) / (2 * _EPS_Q)
+    # least-norm steps by LSQR on the sparse Jacobian: a dense LAPACK least-squares call (SVD) took
+    # 0.6 s when BLAS threads shared two busy cores (load 5), against 3 ms on one quiet core
+    Cs = csr_matrix(np.where(np.abs(C) > 1e-12 * np.abs(C).max(), C, 0.0))
+
+    def least_norm(b):
+        return lsqr(Cs, b, atol=1e-15, btol=1e-15, iter_lim=10 * n)[0]
     for _ in range(NEWTON_STEPS):
-        q = q - np.linalg.lstsq(C, g(q), rcond=1e-10)[0]
+        q = q - least_norm(g(q))
     v = np.array(state.system[1], float)
-    v = v - np.linalg.lstsq(C, C @ v, rcond=1e-10)[0]
+    v = v - least_norm(C @ v)
     return replace(state, system=(q, v) + tuple(state.system[2:]))
 
 
