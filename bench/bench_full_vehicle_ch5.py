@@ -11,7 +11,7 @@ For each speed (default 80 and 10 km/h; runout 0.9 mm, single-point tyre on the 
   linearisable car, which a process computes once and shares with every other non-uniformity, phase and
   profile at that speed;
 - ``solve disk``: as a new process with the cache folder of the cold run (nothing in memory, the
-  equilibrium read from disk, the twin's car built again);
+  equilibrium and the twin's matrices at the speed read from disk);
 - ``solve warm``: the same point with both in memory (the cost of each further point at that speed).
 
 Prints wall time, simulated time, the periodicity error reached and the amplitudes of each, and the
@@ -48,9 +48,10 @@ def _line(label, out, wall):
 
 def _fresh_process(cache_dir=None):
     """Forget what a process keeps (equilibria, the twin's car); ``cache_dir``: the disk cache to use."""
-    from nu_exudyn.rigs.full_vehicle_twin import linear_car
+    from nu_exudyn.rigs import full_vehicle_start as fs
     fv._EQUILIBRIA.clear()
-    linear_car.cache_clear()
+    fs._TWINS.clear()
+    fs.linear_car.cache_clear()
     os.environ[CACHE_ENV] = str(cache_dir)
 
 

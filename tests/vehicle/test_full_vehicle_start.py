@@ -54,8 +54,7 @@ def test_twin_start_meets_the_constraints(monkeypatch):
     """The start (equilibrium + the twin's periodic part) is projected onto the constraints: Exudyn's
     algebraic equations vanish there to round-off, and the periodic part is really added."""
     import exudyn as exu
-    from nu_exudyn.rigs.full_vehicle_start import periodic_start
-    from nu_exudyn.rigs.full_vehicle_twin import linear_car
+    from nu_exudyn.rigs.full_vehicle_start import periodic_start, twin_at_speed
     from nu_exudyn.vehicle.solver import static_settings
     monkeypatch.setattr(fv, "POLISH_ROUNDS", 0)
     fv._EQUILIBRIA.clear()
@@ -63,7 +62,7 @@ def test_twin_start_meets_the_constraints(monkeypatch):
     nu = named_nonuniformity("runout", tyre, None)
     rig = fv.StraightRunRig(tyre, nu, 40.0, settle_s=0.05, start="equilibrium")
     eq, _, _ = rig.start()
-    st = periodic_start(eq, rig.car, linear_car(tyre, "unloaded"), 40.0, nu)
+    st = periodic_start(eq, rig.car, *twin_at_speed(tyre, "unloaded", 40.0), nu)
     mbs = rig.car.mbs
     mbs.systemData.SetSystemState([list(map(float, x)) for x in st.system], configuration=exu.ConfigurationType.Initial)
     solver = exu.MainSolverStatic()
@@ -107,6 +106,18 @@ def test_rolling_equilibrium_is_kept_on_disk_and_invalidated_by_its_inputs(tmp_p
     for a, b in zip(first[0].system, again[0].system):
         np.testing.assert_array_equal(a, b)
     assert first[0].tyres == again[0].tyres and first[0].drive == again[0].drive and first[1:] == again[1:]
+    # the twin's matrices at the speed beside it: served from disk without a linearisable car
+    from nu_exudyn.rigs import full_vehicle_start as fs
+    parts = fv.equilibrium_parts(speed, "unloaded", str(tyre_file), "single_point", settle)
+    fs._TWINS.clear()
+    twin, N = fs.twin_at_speed(str(tyre_file), "unloaded", speed, parts, cache_dir=cache)
+    fs._TWINS.clear()
+    monkeypatch.setattr(fs, "linear_car", lambda *a: pytest.fail("built the linear car again"))
+    twin2, N2 = fs.twin_at_speed(str(tyre_file), "unloaded", speed, parts, cache_dir=cache)
+    np.testing.assert_array_equal(twin.Kn, twin2.Kn)
+    np.testing.assert_array_equal(N, N2)
+    assert twin2.Omega0_radps == twin.Omega0_radps
+    fs._TWINS.clear()
     # another speed or settling time is another key
     fv._EQUILIBRIA.clear()
     fv.rolling_equilibrium(speed + 1.0, "unloaded", str(tyre_file), "single_point", settle, cache_dir=cache)

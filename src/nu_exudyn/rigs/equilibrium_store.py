@@ -31,7 +31,8 @@ from ..paths import cache_dir
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 #: the code an equilibrium depends on (package-relative): the car, its tyres, data, driver and this rig
-CODE = ("vehicle", "models", "params", "driver", "rigs/full_vehicle.py", "rigs/equilibrium_store.py")
+CODE = ("vehicle", "models", "params", "driver", "rigs/full_vehicle.py", "rigs/full_vehicle_start.py",
+        "rigs/equilibrium_store.py")
 SUBDIR = "equilibria"
 
 
@@ -121,3 +122,33 @@ def load(root: Path, parts: dict):
     except (OSError, EOFError, ValueError, KeyError, IndexError, zipfile.BadZipFile):
         return None
     return CarState(system=system, tyres=tyres, drive=drive), Omega, settle_s, wall_s
+
+
+def save_arrays(root: Path, parts: dict, arrays: dict) -> Path:
+    """Write named float arrays (e.g. the twin's matrices at a speed) under the key of ``parts``."""
+    path = _path(root, key_of(parts))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, parts=np.array(json.dumps(parts, sort_keys=True)),
+                     **{k: np.asarray(v, float) for k, v in arrays.items()})
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_arrays(root: Path, parts: dict):
+    """{name: array} stored by :func:`save_arrays` for ``parts``, or None (absent, damaged, other parts)."""
+    path = _path(root, key_of(parts))
+    if not path.is_file():
+        return None
+    try:
+        with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
+            if json.loads(str(z["parts"])) != json.loads(json.dumps(parts, sort_keys=True)):
+                return None
+            return {k: np.array(z[k], float) for k in z.files if k != "parts"}
+    except (OSError, EOFError, ValueError, KeyError, IndexError, zipfile.BadZipFile):
+        return None

@@ -63,7 +63,7 @@ import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
-from .full_vehicle_start import _preload, linear_car, onto_constraints, periodic_start, shooting_step, twin_applies
+from .full_vehicle_start import _preload, onto_constraints, periodic_start, shooting_step, twin_applies, twin_at_speed
 from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
 SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
@@ -151,22 +151,30 @@ def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.in
 _EQUILIBRIA = {}
 
 
+def equilibrium_parts(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float) -> dict:
+    """The key parts of the rolling equilibrium (:func:`.equilibrium_store.key_parts`): every file the
+    car reads, the speed, the step, the settling and the code."""
+    from ..models.magic_formula import MagicFormulaTyre
+    from ..params.tyre import load_tyre
+    from ..params.vehicle import load_vehicle
+    from ..paths import vehicle_dir
+    from . import equilibrium_store as store
+    return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, MAX_STEP_S,
+                           load_vehicle().source_file, vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
+                           sorted((vehicle_dir() / "dampers").glob("*.csv")))
+
+
 def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float = EQUILIBRIUM_SETTLE_S,
                         cache_dir=None):
     """The uniform car's rolling equilibrium at a speed: (CarState, front-left spin rate [rad/s],
     simulated s, wall s), computed once per process for (speed, case, tyre set, front-left tyre body)
     and, with a cache folder (``cache_dir``, else ``NU_EXUDYN_CACHE``), once across processes
     (:mod:`.equilibrium_store`: keyed by every input file, the step and the code)."""
-    from ..models.magic_formula import MagicFormulaTyre
     from ..params.tyre import load_tyre
-    from ..params.vehicle import load_vehicle
-    from ..paths import vehicle_dir
     from ..vehicle.rolling_car import RollingCar
     from . import equilibrium_store as store
     params = load_tyre(tyre)
-    parts = store.key_parts(speed_kmh, case, params, tyre_model, settle_s, MAX_STEP_S, load_vehicle().source_file,
-                            vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
-                            sorted((vehicle_dir() / "dampers").glob("*.csv")))
+    parts = equilibrium_parts(speed_kmh, case, params, tyre_model, settle_s)
     key = store.key_of(parts)
     if key not in _EQUILIBRIA:
         root = store.store_root(cache_dir)
@@ -330,8 +338,10 @@ class StraightRunRig:
                                                                    self.tyre_model, self.settle_s)
         self.start_run_s, self.start_steps = 0.0, 0
         if self.start_kind == "twin":
-            linear = linear_car(self.tyre, self.case)
-            state = periodic_start(state, self.car, linear, self.speed_kmh, self.car.nonuniformity)
+            twin, N = twin_at_speed(self.tyre, self.case, self.speed_kmh,
+                                    equilibrium_parts(self.speed_kmh, self.case, self.tyre, "single_point",
+                                                      self.settle_s))
+            state = periodic_start(state, self.car, twin, N, self.car.nonuniformity)
             if SHOOTING_STEPS:
                 T = 2 * math.pi / Omega
                 T_step = T / significant_order(self.law.nonuniformity)
@@ -339,7 +349,7 @@ class StraightRunRig:
                     res = self.run(T, state, T_step)
                     self.start_run_s += T
                     self.start_steps += int(res.meta["steps"])
-                    state = shooting_step(self.car, linear, self.speed_kmh, state, res.meta["final_state"], T,
+                    state = shooting_step(self.car, twin, N, state, res.meta["final_state"], T,
                                           self.state_map._index())
         return state, 0.0, Omega
 

@@ -62,6 +62,39 @@ def linear_car(tyre, case: str = "unloaded"):
     return LinearCar(tyre=tyre, case=case, preload=_preload(case))
 
 
+_TWINS = {}
+
+
+def twin_at_speed(tyre, case: str, speed_kmh: float, parts: dict = None, cache_dir=None):
+    """(TwinAtSpeed, N) of the twin at a speed: once per process, and with a cache folder once across
+    processes (``parts``: the equilibrium's key parts, which name every file the car reads; the twin's
+    matrices are stored beside the equilibria), so that a new process needs no linearisable car."""
+    from dataclasses import fields
+    from ..vehicle.linear_car import TwinAtSpeed
+    from . import equilibrium_store as store
+    twin_parts = None if parts is None else {**parts, "kind": "twin", "speed_kmh": float(speed_kmh)}
+    key = store.key_of(twin_parts) if twin_parts is not None else (tyre, case, float(speed_kmh))
+    if key not in _TWINS:
+        root = store.store_root(cache_dir) if twin_parts is not None else None
+        arrays = store.load_arrays(root, twin_parts) if root is not None else None
+        if arrays is not None:
+            values = {f.name: arrays[f.name] for f in fields(TwinAtSpeed)}
+            for name in ("speed_mps", "Omega0_radps", "static_Fz_N"):
+                values[name] = float(values[name])
+            found = (TwinAtSpeed(**values), arrays["N"])
+        else:
+            linear = linear_car(tyre, case)
+            twin = linear.at_speed(float(speed_kmh))
+            found = (twin, linear.N)
+            if root is not None:
+                store.save_arrays(root, twin_parts, {**{f.name: getattr(twin, f.name) for f in fields(TwinAtSpeed)},
+                                                     "N": linear.N})
+        if len(_TWINS) >= 32:
+            _TWINS.pop(next(iter(_TWINS)))
+        _TWINS[key] = found
+    return _TWINS[key]
+
+
 def twin_applies(tyre_model: str) -> bool:
     """The twin linearises the single-point tyre on the non-uniform corner only."""
     return tyre_model == "single_point"
@@ -90,21 +123,20 @@ def periodic_offsets(twin, N: np.ndarray, nonuniformity, phi: float):
     return N.T @ eta, N.T @ eta_t, s
 
 
-def periodic_start(state, car, linear, speed_kmh: float, nonuniformity):
+def periodic_start(state, car, twin, N: np.ndarray, nonuniformity):
     """``state`` (the uniform car's rolling equilibrium, a :class:`CarState` of ``car``) with the twin's
-    periodic response at the start's wheel angle added (module docstring). ``linear``: the
-    :class:`~nu_exudyn.vehicle.linear_car.LinearCar` of the same tyre set and load case."""
+    periodic response at the start's wheel angle added (module docstring). ``twin``, ``N``: the twin at
+    the speed and its constraint nullspace (:func:`twin_at_speed`) of the same tyre set and load case."""
     q = np.array(state.system[0], float)
     v = np.array(state.system[1], float)
-    if q.size != linear.n or list(state.tyres) != list(linear.car.tyres):
+    if q.size != N.shape[1] or 2 * len(state.tyres) != twin.Ss.shape[0]:
         raise ValueError("the twin's car has other coordinates than the car it should start")
     tyre = car.tyres[car.nonuniform_corner]
     car.mbs.Assemble()          # the ODE2 index map exists once the system is assembled
     phi = float(q[car.mbs.GetNodeODE2Index(tyre.spin_node)])
-    twin = linear.at_speed(float(speed_kmh))
     if not math.isclose(twin.Omega0_radps, float(v[car.mbs.GetNodeODE2Index(tyre.spin_node)]), rel_tol=0.05):
         raise ValueError("the twin's wheel speed is not the equilibrium's")
-    dq, dv, ds = periodic_offsets(twin, linear.N, nonuniformity, phi)
+    dq, dv, ds = periodic_offsets(twin, N, nonuniformity, phi)
     tyres = {}
     for i, (name, s) in enumerate(state.tyres.items()):
         tyres[name] = tuple(float(x) + float(d) for x, d in zip(s, ds[2 * i:2 * i + 2]))
@@ -164,7 +196,7 @@ def monodromy(twin, T: float) -> np.ndarray:
     return expm(A * T)
 
 
-def shooting_step(car, linear, speed_kmh: float, before, after, T: float, layout):
+def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout):
     """One Newton step of the revolution map P with the twin's Jacobian (issue 15 item 1's "then
     shooting"): ``after`` = P(``before``) one period T later; d = P(z) - z in the twin's coordinates
     (eta = N dq with the travel along x and the spin angles removed, eta' = N dq', the slip states;
@@ -172,8 +204,6 @@ def shooting_step(car, linear, speed_kmh: float, before, after, T: float, layout
     z* = z + (I - Phi)^-1 d, applied to ``after`` as after + Phi (I - Phi)^-1 d. Phi's unit multipliers
     (the cyclic coordinates: travel, heading, spin angles) are left out; the slip states and the cruise
     integrator (not in the twin) are left as they are. Returns the state projected onto the constraints."""
-    twin = linear.at_speed(float(speed_kmh))
-    N = linear.N
     q0, q1 = (np.array(s.system[0], float) for s in (before, after))
     v0, v1 = (np.array(s.system[1], float) for s in (before, after))
     xy, chassis, spin = layout
