@@ -76,11 +76,37 @@ def _path(root: Path, key: str) -> Path:
     return Path(root) / key[:2] / f"{key}.npz"
 
 
+def _write(root: Path, parts: dict, arrays: dict) -> Path:
+    """The entry of ``parts``: its arrays and the parts themselves, written atomically."""
+    path = _path(root, key_of(parts))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, parts=np.array(json.dumps(parts, sort_keys=True)), **arrays)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _read(root: Path, parts: dict):
+    """{name: array} of the entry of ``parts``, or None (absent, damaged, or recorded for other parts)."""
+    path = _path(root, key_of(parts))
+    if not path.is_file():
+        return None
+    try:
+        with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
+            if json.loads(str(z["parts"])) != json.loads(json.dumps(parts, sort_keys=True)):
+                return None
+            return {k: np.array(z[k]) for k in z.files if k != "parts"}
+    except (OSError, EOFError, ValueError, KeyError, IndexError, zipfile.BadZipFile):
+        return None
+
+
 def save(root: Path, parts: dict, state, Omega_radps: float, settle_s: float, wall_s: float) -> Path:
     """Write one equilibrium (a :class:`~nu_exudyn.vehicle.rolling_car.CarState`) atomically."""
-    key = key_of(parts)
-    path = _path(root, key)
-    path.parent.mkdir(parents=True, exist_ok=True)
     d = state.drive
     arrays = {f"system_{i}": np.asarray(x, float) for i, x in enumerate(state.system)}
     arrays.update(tyre_names=np.array(list(state.tyres), dtype="U8"),
@@ -88,67 +114,36 @@ def save(root: Path, parts: dict, state, Omega_radps: float, settle_s: float, wa
                   drive=np.array([] if d is None else
                                  [d.integral, math.nan if d.last_measurement is None else d.last_measurement,
                                   d.derivative], float),
-                  scalars=np.array([Omega_radps, settle_s, wall_s], float),
-                  parts=np.array(json.dumps(parts, sort_keys=True)))
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+                  scalars=np.array([Omega_radps, settle_s, wall_s], float))
+    return _write(root, parts, arrays)
 
 
 def load(root: Path, parts: dict):
     """(CarState, Omega [rad/s], settle_s, wall_s) of the entry for ``parts``, or None (absent, damaged,
     or recorded for other parts)."""
     from ..vehicle.rolling_car import CarState
-    path = _path(root, key_of(parts))
-    if not path.is_file():
+    z = _read(root, parts)
+    if z is None:
         return None
     try:
-        with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
-            if json.loads(str(z["parts"])) != json.loads(json.dumps(parts, sort_keys=True)):
-                return None
-            n = sum(1 for k in z.files if k.startswith("system_"))
-            system = tuple(np.array(z[f"system_{i}"], float) for i in range(n))
-            tyres = {str(name): tuple(float(x) for x in s) for name, s in zip(z["tyre_names"], z["tyre_states"])}
-            dv = z["drive"]
-            drive = None if dv.size == 0 else PIDState(float(dv[0]), None if math.isnan(dv[1]) else float(dv[1]),
-                                                        float(dv[2]))
-            Omega, settle_s, wall_s = (float(x) for x in z["scalars"])
-    except (OSError, EOFError, ValueError, KeyError, IndexError, zipfile.BadZipFile):
+        n = sum(1 for k in z if k.startswith("system_"))
+        system = tuple(np.array(z[f"system_{i}"], float) for i in range(n))
+        tyres = {str(name): tuple(float(x) for x in s) for name, s in zip(z["tyre_names"], z["tyre_states"])}
+        dv = z["drive"]
+        drive = None if dv.size == 0 else PIDState(float(dv[0]), None if math.isnan(dv[1]) else float(dv[1]),
+                                                    float(dv[2]))
+        Omega, settle_s, wall_s = (float(x) for x in z["scalars"])
+    except (ValueError, KeyError, IndexError, TypeError):
         return None
     return CarState(system=system, tyres=tyres, drive=drive), Omega, settle_s, wall_s
 
 
 def save_arrays(root: Path, parts: dict, arrays: dict) -> Path:
     """Write named float arrays (e.g. the twin's matrices at a speed) under the key of ``parts``."""
-    path = _path(root, key_of(parts))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, parts=np.array(json.dumps(parts, sort_keys=True)),
-                     **{k: np.asarray(v, float) for k, v in arrays.items()})
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return _write(root, parts, {k: np.asarray(v, float) for k, v in arrays.items()})
 
 
 def load_arrays(root: Path, parts: dict):
     """{name: array} stored by :func:`save_arrays` for ``parts``, or None (absent, damaged, other parts)."""
-    path = _path(root, key_of(parts))
-    if not path.is_file():
-        return None
-    try:
-        with open(path, "rb") as f, np.load(f, allow_pickle=False) as z:
-            if json.loads(str(z["parts"])) != json.loads(json.dumps(parts, sort_keys=True)):
-                return None
-            return {k: np.array(z[k], float) for k in z.files if k != "parts"}
-    except (OSError, EOFError, ValueError, KeyError, IndexError, zipfile.BadZipFile):
-        return None
+    z = _read(root, parts)
+    return None if z is None else {k: np.asarray(v, float) for k, v in z.items()}
