@@ -41,7 +41,7 @@ velocities and slip states, and the time integration is the only evaluator of it
 tyres in Python, constraints), so an exact Jacobian costs hundreds of revolutions; the twin gives an
 approximate one for free, and what it misses lives in a few slow modes, which step 3 removes. Measured
 (bench/bench_full_vehicle_ch5.py): at 80 km/h the point takes 4 revolutions (1 shooting + 3), at 10 km/h
-also 4, where the first check after the shot misses 1 % on hub Fx (3.4 %: orders 2-3 and the
+also 4, where the first check after the shot misses 1 % on hub Fx (1.2 %: orders 2-3 and the
 wheel-hop band, the nonlinear car's own content that the linear twin does not predict).
 
 **The step from the physics** (:func:`car_step`): at most 1 ms, at least :data:`STEPS_PER_ORDER`
@@ -224,7 +224,7 @@ class CarStateMap:
         self.car = car
         self._layout = None
 
-    def _index(self):
+    def layout(self):
         """(ODE2 indices of node x/y positions, of the chassis x/y, of spin angles) of the car."""
         if self._layout is None:
             mbs = self.car.mbs
@@ -245,7 +245,7 @@ class CarStateMap:
     def vector(self, state) -> np.ndarray:
         """Positions relative to the chassis (x, y), other coordinates but the spin angles, all
         velocities, the slip states, the cruise integrator and its last speed."""
-        xy, chassis, spin = self._index()
+        xy, chassis, spin = self.layout()
         q = np.array(state.system[0], float)
         rel = q[xy] - q[chassis]
         other = np.delete(q, np.concatenate([xy.ravel(), spin]))
@@ -258,7 +258,7 @@ class CarStateMap:
         """``state`` with the parts :meth:`vector` holds replaced by ``z`` (chassis position and
         spin angles kept: the map does not depend on them)."""
         from dataclasses import replace
-        xy, chassis, spin = self._index()
+        xy, chassis, spin = self.layout()
         q = np.array(state.system[0], float)
         n_xy = xy.size
         rel = z[:n_xy].reshape(xy.shape)
@@ -350,7 +350,7 @@ class StraightRunRig:
                     self.start_run_s += T
                     self.start_steps += int(res.meta["steps"])
                     state = shooting_step(self.car, twin, N, state, res.meta["final_state"], T,
-                                          self.state_map._index())
+                                          self.state_map.layout())
         return state, 0.0, Omega
 
     def step_for(self, period_s: float) -> float:
