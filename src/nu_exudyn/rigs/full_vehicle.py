@@ -12,27 +12,37 @@ the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other 
 **The periodic state is solved, not waited for** (issue 15; ``method="solve"``, the default):
 
 1. the uniform car's rolling equilibrium at the speed (same case, tyre set and front-left tyre body, no
-   non-uniformity) is computed once per process (:func:`rolling_equilibrium`) by settling the car from
-   its standstill equilibrium with every body set to the speed. It is a steady state (a relative
-   equilibrium: the car's lateral CoG offset makes it turn by ~1e-3 rad/s, which does not change the
-   wheel loads), so the slow body, cruise-control and yaw transients of the start are paid once per
-   speed and shared by every non-uniformity, phase and profile at that speed;
-2. each point starts from that state with its non-uniformity switched on (:class:`CarState`: Exudyn's
-   system state plus the staggered tyre states and the cruise integrator). What is left is the response
-   to switching the non-uniformity on, of the size of the periodic response itself;
+   non-uniformity; :func:`rolling_equilibrium`): the car settled for :data:`EQUILIBRIUM_SETTLE_S` from
+   its standstill equilibrium with every body set to the speed, then polished by reduced-rank
+   extrapolation over short runs (:func:`_settle_and_polish`: the slow cruise, pitch and longitudinal
+   tyre-loop transients removed, not waited for). It is a steady state (a relative equilibrium: the
+   car's lateral CoG offset makes it turn by ~1e-3 rad/s, which does not change the wheel loads), shared
+   by every non-uniformity, phase and profile at that speed: once per process, and once across processes
+   and runs in the cache folder (:mod:`.equilibrium_store`, keyed by every file and the code it reads);
+2. each point starts on the frequency-domain twin's periodic solution (:mod:`.full_vehicle_start`): the
+   linear car's order response at the start's wheel angle laid onto that equilibrium and projected onto
+   the constraints, then one Newton (shooting) step of the revolution map with the twin's monodromy
+   matrix as its Jacobian (:data:`SHOOTING_STEPS`; the revolution it costs is counted in the point's
+   ``simulated_s``). What is left is the twin's error (nonlinearity, the cruise loop it lacks); a tyre
+   body the twin does not linearise (the rigid ring) starts from the equilibrium (``start=
+   "equilibrium"``, the earlier start, kept for comparison);
 3. :func:`~.steady.steady_point` in solve mode runs one revolution at a time (the car can continue a
    run), applies the rule to the last two revolutions, and every few revolutions that miss it jumps the
-   state by reduced-rank extrapolation of the revolution map (``state_vector``: the ODE2 coordinates
+   state by reduced-rank extrapolation of the revolution map (:class:`CarStateMap`: the ODE2 coordinates
    with positions relative to the chassis and without the spin angles, which are cyclic, all velocities,
-   the slip states and the cruise integrator) — see :mod:`.steady`;
+   the slip states and the cruise integrator; a jump is projected onto the constraints) — see
+   :mod:`.steady`;
 4. the window is two revolutions, compared without trend removal: a periodic state needs none, and the
    rule is the one of every rig, at :data:`PERIODIC_TOL` = 1 %; a point that misses it within
    ``max_revolutions`` is reported failed with the error it reached.
 
-Why not Newton/harmonic balance: the car's state has ~330 components and the time integration is the
-only evaluator of its equations (staggered tyres in Python, constraints), so a Jacobian costs hundreds of
-revolutions; the transient left after step 2 lives in a handful of slow modes, which is what step 3
-removes cheaply. A linear periodic start (the frequency-domain twin) can replace step 2's start later.
+Why not a full Newton or harmonic balance on the nonlinear car: its state has ~160 coordinates plus
+velocities and slip states, and the time integration is the only evaluator of its equations (staggered
+tyres in Python, constraints), so an exact Jacobian costs hundreds of revolutions; the twin gives an
+approximate one for free, and what it misses lives in a few slow modes, which step 3 removes. Measured
+(bench/bench_full_vehicle_ch5.py): at 80 km/h the point takes 4 revolutions (1 shooting + 3), at 10 km/h
+also 4, where the first check after the shot misses 1 % on hub Fx (1.2 %: orders 2-3 and the
+wheel-hop band, the nonlinear car's own content that the linear twin does not predict).
 
 **The step from the physics** (:func:`car_step`): at most 1 ms, at least :data:`STEPS_PER_ORDER`
 steps in the period of the highest significant order of the profile (``steady.significant_order``: a
@@ -47,16 +57,20 @@ spin-slip loop: at 5 km/h a 1 ms step diverges slowly, 0.49 ms converges).
 the speed, a window of at least 2 s split into synchronously averaged halves after a joint trend
 removal, a 1 ms step) for comparison (bench/bench_full_vehicle_ch5.py); it is judged by the same rule.
 """
-from functools import lru_cache
 import math
 
 import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
-from .steady import ORDERS, Periodicity, steady_point
+from .full_vehicle_start import _preload, onto_constraints, periodic_start, shooting_step, twin_applies, twin_at_speed
+from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
-SETTLE_S = 4.0              # settling of the uniform rolling equilibrium (and of method="settle")
+SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
+EQUILIBRIUM_SETTLE_S = 0.5  # solve: settling of the uniform rolling equilibrium before its polish
+POLISH_ROUNDS = 3           # the equilibrium's extrapolation rounds (see _settle_and_polish)
+POLISH_CHUNKS = 6           # runs per round (RRE over 6 differences: the few slow modes the settling left)
+POLISH_CHUNK_S = 0.1        # [s] a run of the polish (the uniform car is stationary: any length is a period)
 MIN_WINDOW_S = 2.0          # method="settle" only
 N_REV = 2
 PERIODIC_TOL = 0.01         # the one tolerance of the car's points (issue 15): 1 % of peak-to-peak
@@ -77,6 +91,8 @@ STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the stagge
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
 METHODS = ("solve", "settle")
+SHOOTING_STEPS = 1          # twin start: Newton steps of the revolution map with the twin's Jacobian
+STARTS = ("twin", "equilibrium")   # solve: the twin's periodic solution on the equilibrium, or the equilibrium
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),
             "ax_mps2": ("ax", "mps2"), "ay_mps2": ("ay", "mps2"), "az_mps2": ("az", "mps2"),
@@ -108,13 +124,6 @@ def lane_keeper(car, speed_mps, t_end_s):
     return steer
 
 
-@lru_cache(maxsize=4)
-def _preload(case):
-    """Strut preloads of the kerb position (K&C rig under the static load): once per process."""
-    from ..vehicle.assembly import FullVehicle
-    return FullVehicle(case=case).preload_N
-
-
 def highest_mode_hz(tyre, tyre_model: str) -> float:
     """The highest mode the car's step must resolve: the wheel hop, or the tyre body's own in-plane
     modes on a fixed rim (from its matrices) when it has coordinates (the rigid ring's ~80 Hz)."""
@@ -142,21 +151,137 @@ def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.in
 _EQUILIBRIA = {}
 
 
-def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float = SETTLE_S):
+def equilibrium_parts(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float) -> dict:
+    """The key parts of the rolling equilibrium (:func:`.equilibrium_store.key_parts`): every file the
+    car reads, the speed, the step, the settling and the code."""
+    from ..models.magic_formula import MagicFormulaTyre
+    from ..params.tyre import load_tyre
+    from ..params.vehicle import load_vehicle
+    from ..paths import vehicle_dir
+    from . import equilibrium_store as store
+    return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, MAX_STEP_S,
+                           load_vehicle().source_file, vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
+                           sorted((vehicle_dir() / "dampers").glob("*.csv")))
+
+
+def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float = EQUILIBRIUM_SETTLE_S,
+                        cache_dir=None):
     """The uniform car's rolling equilibrium at a speed: (CarState, front-left spin rate [rad/s],
-    simulated s, wall s), computed once per process for (speed, case, tyre set, front-left tyre body)."""
+    simulated s, wall s), computed once per process for (speed, case, tyre set, front-left tyre body)
+    and, with a cache folder (``cache_dir``, else ``NU_EXUDYN_CACHE``), once across processes
+    (:mod:`.equilibrium_store`: keyed by every input file, the step and the code)."""
     from ..params.tyre import load_tyre
     from ..vehicle.rolling_car import RollingCar
+    from . import equilibrium_store as store
     params = load_tyre(tyre)
-    key = (round(float(speed_kmh), 9), case, params.content_hash, tyre_model, float(settle_s))
+    parts = equilibrium_parts(speed_kmh, case, params, tyre_model, settle_s)
+    key = store.key_of(parts)
     if key not in _EQUILIBRIA:
-        car = RollingCar(case=case, tyre=params, preload=_preload(case), tyre_models={"fl": tyre_model})
-        res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+        root = store.store_root(cache_dir)
+        found = store.load(root, parts) if root is not None else None
+        if found is None:
+            car = RollingCar(case=case, tyre=params, preload=_preload(case), tyre_models={"fl": tyre_model})
+            found = _settle_and_polish(car, speed_kmh, settle_s)
+            if root is not None:
+                store.save(root, parts, *found)
         if len(_EQUILIBRIA) >= 32:
             _EQUILIBRIA.pop(next(iter(_EQUILIBRIA)))
-        _EQUILIBRIA[key] = (car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]),
-                            float(settle_s), float(res.meta["wall_s"]))
+        _EQUILIBRIA[key] = found
     return _EQUILIBRIA[key]
+
+
+def _settle_and_polish(car, speed_kmh: float, settle_s: float):
+    """(state, front-left spin rate, simulated s, wall s) of the uniform ``car`` at the speed: settled
+    for ``settle_s`` from the standstill car set to the speed, then :data:`POLISH_ROUNDS` rounds of
+    :data:`POLISH_CHUNKS` runs of :data:`POLISH_CHUNK_S`, each round ending in a reduced-rank
+    extrapolation of the chunk map to its fixed point (the uniform car's state is stationary, so any
+    chunk length is a period; see ``steady.rre``). What the settling leaves are a few slow modes (the
+    cruise loop, body pitch, the lightly damped longitudinal tyre loop at low speed); at 10 km/h 4 s of
+    settling left 0.9 N peak-to-peak of hub Fx a revolution, which alone spent 1 % of a 0.9 mm runout's
+    21 N for three revolutions of every point; 0.5 s and three rounds leave 0.015 N (5 km/h: 0.016 N of
+    Fx, 0.023 N of Fz; two rounds left 0.25 N of Fz there)."""
+    res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+    sim, wall = float(settle_s), float(res.meta["wall_s"])
+    state, smap = car.get_state(), CarStateMap(car)
+    for _ in range(POLISH_ROUNDS):
+        zs = [smap.vector(state)]
+        for _ in range(POLISH_CHUNKS):
+            res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)
+            state = car.get_state()
+            zs.append(smap.vector(state))
+            sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
+        state = smap.with_vector(state, rre(zs))
+    res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)   # its spin rate, settled
+    sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
+    return car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]), sim, wall
+
+
+class CarStateMap:
+    """A :class:`~nu_exudyn.vehicle.rolling_car.CarState` of ``car`` as the vector the revolution map
+    (and the equilibrium's polish) iterates, and back."""
+
+    def __init__(self, car):
+        self.car = car
+        self._layout = None
+
+    def layout(self):
+        """(ODE2 indices of node x/y positions, of the chassis x/y, of spin angles) of the car."""
+        if self._layout is None:
+            mbs = self.car.mbs
+            mbs.Assemble()          # the coordinate map exists once the system is assembled
+            sysd = mbs.systemData
+            xy, spin = [], []
+            for i in range(sysd.NumberOfNodes()):
+                kind = mbs.GetNode(i)["nodeType"]
+                ltg = list(sysd.GetNodeLTGODE2(i)) if kind.startswith(("RigidBody", "1D")) else []
+                if kind.startswith("RigidBody"):
+                    xy.append(ltg[:2])
+                elif kind.startswith("1D"):
+                    spin.append(ltg[0])
+            chassis = list(sysd.GetNodeLTGODE2(self.car.builder.node(self.car.fv.chassis)))[:2]
+            self._layout = (np.array(xy, int), np.array(chassis, int), np.array(spin, int))
+        return self._layout
+
+    def vector(self, state) -> np.ndarray:
+        """Positions relative to the chassis (x, y), other coordinates but the spin angles, all
+        velocities, the slip states, the cruise integrator and its last speed."""
+        xy, chassis, spin = self.layout()
+        q = np.array(state.system[0], float)
+        rel = q[xy] - q[chassis]
+        other = np.delete(q, np.concatenate([xy.ravel(), spin]))
+        tyres = np.concatenate([state.tyres[k] for k in sorted(state.tyres)])
+        d = state.drive
+        pid = [d.integral, d.last_measurement or 0.0] if d is not None else []
+        return np.concatenate([rel.ravel(), other, np.asarray(state.system[1], float), tyres, pid])
+
+    def with_vector(self, state, z):
+        """``state`` with the parts :meth:`vector` holds replaced by ``z`` (chassis position and
+        spin angles kept: the map does not depend on them)."""
+        from dataclasses import replace
+        xy, chassis, spin = self.layout()
+        q = np.array(state.system[0], float)
+        n_xy = xy.size
+        rel = z[:n_xy].reshape(xy.shape)
+        others = np.setdiff1d(np.arange(q.size), np.concatenate([xy.ravel(), spin]))
+        n_other = others.size
+        base = q[chassis].copy()
+        q[others] = z[n_xy:n_xy + n_other]
+        q[xy] = base + rel
+        k = n_xy + n_other
+        v = z[k:k + len(state.system[1])]
+        k += len(state.system[1])
+        tyres = {}
+        for name in sorted(state.tyres):
+            m = len(state.tyres[name])
+            tyres[name] = tuple(float(x) for x in z[k:k + m])
+            k += m
+        drive = state.drive
+        if drive is not None:
+            drive = replace(drive, integral=float(z[k]), last_measurement=float(z[k + 1]))
+        system = (q, v) + tuple(np.array(x, float) for x in state.system[2:])
+        # an extrapolated state meets the (curved) constraints to first order only: projected, the first
+        # step after a jump does not ring (see full_vehicle_start.onto_constraints)
+        return onto_constraints(self.car.mbs, replace(state, system=system, tyres=tyres, drive=drive))
 
 
 class StraightRunRig:
@@ -171,18 +296,24 @@ class StraightRunRig:
     state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
 
     def __init__(self, tyre, nonuniformity, speed_kmh: float, case: str = "unloaded",
-                 step_s: float = None, settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
-                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL):
+                 step_s: float = None, settle_s: float = None, n_rev: int = N_REV, keep_lane: bool = False,
+                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL,
+                 start: str = "twin"):
         if not (math.isfinite(speed_kmh) and speed_kmh > 0.0):
             raise ValueError(f"speed_kmh must be > 0 for straight running, got {speed_kmh!r}")
         if method not in METHODS:
             raise ValueError(f"method {method!r}: expected one of {METHODS}")
+        if start not in STARTS:
+            raise ValueError(f"start {start!r}: expected one of {STARTS}")
         from ..vehicle.rolling_car import RollingCar
         self.car = RollingCar(case=case, tyre=tyre, nonuniformity=nonuniformity, preload=_preload(case),
                               tyre_models={"fl": tyre_model})
         self.tyre, self.case, self.tyre_model, self.method = tyre, case, tyre_model, method
+        self.start_kind = start if twin_applies(tyre_model) else "equilibrium"
         self.law = self.car.tyres[self.car.nonuniform_corner].law
-        self.speed_kmh, self.settle_s, self.keep_lane = float(speed_kmh), settle_s, keep_lane
+        if settle_s is None:
+            settle_s = SETTLE_S if method == "settle" else EQUILIBRIUM_SETTLE_S
+        self.speed_kmh, self.settle_s, self.keep_lane = float(speed_kmh), float(settle_s), keep_lane
         self.V = self.speed_kmh / 3.6
         self.mode_hz = highest_mode_hz(tyre, tyre_model)
         self.fixed_step_s = step_s if step_s is not None else (MAX_STEP_S if method == "settle" else None)
@@ -195,7 +326,8 @@ class StraightRunRig:
         else:
             self.periodicity = Periodicity(tolerance=tolerance, force_floor_N=FORCE_FLOOR_N, n_rev=n_rev,
                                            min_window_s=MIN_WINDOW_S, detrend=True, max_extensions=MAX_EXTENSIONS)
-        self._layout = None
+        self.state_map = CarStateMap(self.car)
+        self.start_run_s, self.start_steps = 0.0, 0     # the twin start's shooting revolutions
 
     def start(self):
         """solve: the shared uniform rolling equilibrium, no settling, its front-left spin rate (the
@@ -204,6 +336,21 @@ class StraightRunRig:
             return None, self.settle_s, self.V / self.law.re0_m
         state, Omega, self.shared_start_s, _ = rolling_equilibrium(self.speed_kmh, self.case, self.tyre,
                                                                    self.tyre_model, self.settle_s)
+        self.start_run_s, self.start_steps = 0.0, 0
+        if self.start_kind == "twin":
+            twin, N = twin_at_speed(self.tyre, self.case, self.speed_kmh,
+                                    equilibrium_parts(self.speed_kmh, self.case, self.tyre, "single_point",
+                                                      self.settle_s))
+            state = periodic_start(state, self.car, twin, N, self.car.nonuniformity)
+            if SHOOTING_STEPS:
+                T = 2 * math.pi / Omega
+                T_step = T / significant_order(self.law.nonuniformity)
+                for _ in range(SHOOTING_STEPS):
+                    res = self.run(T, state, T_step)
+                    self.start_run_s += T
+                    self.start_steps += int(res.meta["steps"])
+                    state = shooting_step(self.car, twin, N, state, res.meta["final_state"], T,
+                                          self.state_map.layout())
         return state, 0.0, Omega
 
     def step_for(self, period_s: float) -> float:
@@ -231,63 +378,12 @@ class StraightRunRig:
         return Result(channels={**res.channels, "phi": phi}, units={**res.units, "phi": "rad"},
                       meta={**res.meta, "steps": int(len(res["time"])), "final_state": self.car.get_state()})
 
-    # ---- the state as a vector (the revolution map of steady's solve mode) ----
-    def _index(self, state):
-        """(ODE2 indices of node x/y positions, of the chassis x/y, of spin angles) of the car."""
-        if self._layout is None:
-            mbs = self.car.mbs
-            mbs.Assemble()          # the coordinate map exists once the system is assembled
-            sysd = mbs.systemData
-            xy, spin = [], []
-            for i in range(sysd.NumberOfNodes()):
-                kind = mbs.GetNode(i)["nodeType"]
-                ltg = list(sysd.GetNodeLTGODE2(i)) if kind.startswith(("RigidBody", "1D")) else []
-                if kind.startswith("RigidBody"):
-                    xy.append(ltg[:2])
-                elif kind.startswith("1D"):
-                    spin.append(ltg[0])
-            chassis = list(sysd.GetNodeLTGODE2(self.car.builder.node(self.car.fv.chassis)))[:2]
-            self._layout = (np.array(xy, int), np.array(chassis, int), np.array(spin, int))
-        return self._layout
-
+    # ---- the state as a vector (the revolution map of steady's solve mode): CarStateMap ----
     def state_vector(self, state) -> np.ndarray:
-        """Positions relative to the chassis (x, y), other coordinates but the spin angles, all
-        velocities, the slip states, the cruise integrator and its last speed."""
-        xy, chassis, spin = self._index(state)
-        q = np.array(state.system[0], float)
-        rel = q[xy] - q[chassis]
-        other = np.delete(q, np.concatenate([xy.ravel(), spin]))
-        tyres = np.concatenate([state.tyres[k] for k in sorted(state.tyres)])
-        d = state.drive
-        pid = [d.integral, d.last_measurement or 0.0] if d is not None else []
-        return np.concatenate([rel.ravel(), other, np.asarray(state.system[1], float), tyres, pid])
+        return self.state_map.vector(state)
 
     def with_state_vector(self, state, z):
-        """``state`` with the parts :meth:`state_vector` holds replaced by ``z`` (chassis position and
-        spin angles kept: the map does not depend on them)."""
-        from dataclasses import replace
-        xy, chassis, spin = self._index(state)
-        q = np.array(state.system[0], float)
-        n_xy = xy.size
-        rel = z[:n_xy].reshape(xy.shape)
-        others = np.setdiff1d(np.arange(q.size), np.concatenate([xy.ravel(), spin]))
-        n_other = others.size
-        base = q[chassis].copy()
-        q[others] = z[n_xy:n_xy + n_other]
-        q[xy] = base + rel
-        k = n_xy + n_other
-        v = z[k:k + len(state.system[1])]
-        k += len(state.system[1])
-        tyres = {}
-        for name in sorted(state.tyres):
-            m = len(state.tyres[name])
-            tyres[name] = tuple(float(x) for x in z[k:k + m])
-            k += m
-        drive = state.drive
-        if drive is not None:
-            drive = replace(drive, integral=float(z[k]), last_measurement=float(z[k + 1]))
-        system = (q, v) + tuple(np.array(x, float) for x in state.system[2:])
-        return replace(state, system=system, tyres=tyres, drive=drive)
+        return self.state_map.with_vector(state, z)
 
     def output_channels(self, states: dict) -> dict:
         return {stem: states[ch] for ch, (stem, _) in CHANNELS.items()}
@@ -297,13 +393,14 @@ class StraightRunRig:
 
 
 def straight_run(tyre, nonuniformity, speed_kmh: float, case: str = "unloaded", step_s: float = None,
-                 settle_s: float = SETTLE_S, n_rev: int = N_REV, keep_lane: bool = False,
-                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL) -> dict:
+                 settle_s: float = None, n_rev: int = N_REV, keep_lane: bool = False,
+                 tyre_model: str = "single_point", method: str = "solve", tolerance: float = PERIODIC_TOL,
+                 start: str = "twin") -> dict:
     """One operating point: scalars with units in their names (see the module docstring).
     ``tyre_model``: the tyre body (models.tyre_body) of the non-uniform front-left tyre; ``step_s``:
     None for the step from the physics; ``method``: "solve" or "settle" (module docstring)."""
     rig = StraightRunRig(tyre, nonuniformity, speed_kmh, case, step_s, settle_s, n_rev, keep_lane, tyre_model,
-                         method, tolerance)
+                         method, tolerance, start)
     st = steady_point(rig)
     out = st.scalars(ORDERS)
     for stem, unit in CHANNELS.values():
@@ -320,7 +417,7 @@ def straight_run(tyre, nonuniformity, speed_kmh: float, case: str = "unloaded", 
     out.update({"az_body_amp_mps2": out["az_amp_mps2"], "wheel_frequency_Hz": rig.V / rig.law.re0_m / (2 * math.pi),
                 "speed_mean_kmh": float(np.mean(res["vx_mps"][window]) * 3.6),
                 "lateral_drift_m": float(res["y_m"][-1] - res["y_m"][0]),
-                "simulated_s": st.simulated_s, "steps": st.steps, "sim_per_wall": res.meta["sim_per_wall"],
+                "simulated_s": st.simulated_s + rig.start_run_s, "steps": st.steps + rig.start_steps, "sim_per_wall": res.meta["sim_per_wall"],
                 "step_s": rig.step_s, "shared_start_s": rig.shared_start_s, "solve_jumps": st.extensions})
     return out
 
