@@ -7,17 +7,20 @@ quasi-static product (CFz' + CFza(phi)) (Fz0 / CFz' + rc(phi)) of a tyre whose r
 sheet by up to 10 %, plus gauge and force-channel noise, and its harmonics are taken by FFT. The
 factory limit in the file (``RFV_limit_N``) is a CHOICE for the example, not a manufacturer's figure.
 
-    python examples/make_production_example.py [--tyres 400] [--seed 19]
+    python examples/make_production_example.py --out vehicle/production [--tyres 400] [--seed 19]
+
+regenerates the committed files; without ``--out`` it writes where every example writes ($NU_EXAMPLES_OUT or
+a new temporary folder), never over the committed data.
 """
 import argparse
 import csv
 import math
+import os
 from pathlib import Path
+import tempfile
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-OUT = ROOT / "vehicle" / "production"
 CFZ_N_PER_M, FZ0_N = 200000.0, 4000.0      # vehicle/tyres/radial_vehicle.toml
 MACHINE_KMH = 6.0
 RFV_LIMIT_N = 100.0                        # a choice for the synthetic example
@@ -68,7 +71,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tyres", type=int, default=400)
     ap.add_argument("--seed", type=int, default=19)
+    ap.add_argument("--out", type=Path, default=None, help="folder (vehicle/production: the committed files)")
     a = ap.parse_args(argv)
+    OUT = a.out or Path(os.environ.get("NU_EXAMPLES_OUT") or tempfile.mkdtemp(prefix="nu_exudyn_examples_"))
     OUT.mkdir(parents=True, exist_ok=True)
     write(OUT / "eol_synthetic.csv", draw(np.random.default_rng(a.seed), a.tyres))
     rim = {}

@@ -202,7 +202,7 @@ def test_example_runs(tmp_path, example):
 
 
 UNIT_WORDS = ("speed", "freq", "radius", "angle", "theta", "phase", "stiffness", "mass")
-UNIT_SUFFIXES = ("_mps", "_kmh", "_hz", "_m", "_rad", "_deg", "_N_per_m", "_kgm2", "_kg")
+UNIT_SUFFIXES = ("_mps", "_kmh", "_hz", "_m", "_mm", "_rad", "_deg", "_N_per_m", "_kgm2", "_kg")
 
 
 def test_every_physical_argument_of_the_front_door_names_its_unit():

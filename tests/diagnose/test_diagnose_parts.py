@@ -12,7 +12,7 @@ from nu_exudyn import ContactLaw, Nonuniformity
 from nu_exudyn.analysis.periodic import harmonics
 from nu_exudyn.diagnose import report
 from nu_exudyn.diagnose.causes import RUNOUT, Fit, plant
-from nu_exudyn.diagnose.confirm import fit_nonuniformity, rig_phasors
+from nu_exudyn.diagnose.confirm import product_corrected_nonuniformity as fit_nonuniformity, rig_phasors
 from nu_exudyn.diagnose.data import Measurement, SpeedRecord, harmonics_of
 from thesis_eqs import eq427_inline
 

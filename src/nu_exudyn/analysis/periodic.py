@@ -93,3 +93,14 @@ def remove_trend(t_rows: np.ndarray, rows: np.ndarray, degree: int = 2) -> np.nd
     A = np.column_stack([(b - b.mean(axis=0)).ravel() for b in basis])
     coef = np.linalg.lstsq(A, (x - x.mean(axis=0)).ravel(), rcond=None)[0]
     return x - sum(c * b for c, b in zip(coef, basis))
+
+
+def product_phasors(a, b, orders, n_grid: int = 64) -> np.ndarray:
+    """Order phasors of the product a(phi) b(phi) of two harmonic series given by their phasors
+    (tyre, order) in the convention x = Im(X e^{i n phi}); vectorised over tyres."""
+    phi = np.arange(n_grid) * 2 * np.pi / n_grid
+    E = np.exp(1j * np.outer(orders, phi))                      # (order, grid)
+    xa = np.imag(np.nan_to_num(a) @ E)
+    xb = np.imag(np.nan_to_num(b) @ E)
+    c = (xa * xb) @ np.conj(E).T / n_grid                      # (tyre, order): mean of x e^{-i n phi}
+    return 2j * c

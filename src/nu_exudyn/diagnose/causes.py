@@ -75,9 +75,10 @@ def unit_nonuniformity(cause: str, order: int, p: complex = 1.0 + 0j) -> Nonunif
     return Nonuniformity.of(replace(e, order=order) if order != 1 else e)
 
 
-def fit_nonuniformity(terms, p) -> Nonuniformity:
+def fit_nonuniformity(terms, p, label: str = "") -> Nonuniformity:
     """The non-uniformity of fitted terms (cause, order) with complex amplitudes p, all together."""
-    return Nonuniformity.of(*[e for t, pj in zip(terms, p) for e in unit_nonuniformity(*t, complex(pj)).effects])
+    return Nonuniformity.of(*[e for t, pj in zip(terms, p) for e in unit_nonuniformity(*t, complex(pj)).effects],
+                            label=label)
 
 
 def amplitude_keys(cause: str, order: int) -> tuple:

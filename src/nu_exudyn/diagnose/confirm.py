@@ -39,16 +39,17 @@ def confirm(law: ContactLaw, Iw: float, speeds_kmh, orders) -> dict:
             "converged": all(r["converged"] for r in runs), "steps": sum(r["steps"] for r in runs)}
 
 
-def fit_nonuniformity(f, CFz_N_per_m: float | None = None, label: str = "", n_iter: int = 3) -> Nonuniformity:
+def product_corrected_nonuniformity(f, CFz_N_per_m: float | None = None, label: str = "",
+                                    n_iter: int = 3) -> Nonuniformity:
     """The non-uniformity of a fitted single-point model (diagnose.causes.Fit): every term's effect.
 
     The linear fit has no product terms, so the product of a stiffness variation and the runout,
     CFza(phi) rc(phi), which the nonlinear law adds at the sum and difference orders, is booked in the
     fitted runout of those orders; with ``CFz_N_per_m`` it is taken out of them again (a fixed point,
-    the same product as the end-of-line split's, eol_diagnosis.product_phasors), so that the rig does
+    the same product as the end-of-line split's, analysis.periodic.product_phasors), so that the rig does
     not count it twice."""
-    from .causes import RUNOUT, unit_nonuniformity
-    from .eol_diagnosis import product_phasors
+    from .causes import RUNOUT, fit_nonuniformity
+    from ..analysis.periodic import product_phasors
     terms = list(zip(f.terms, (complex(p) for p in f.p)))
     cfza = [(n, p) for (c, n), p in terms if c == "radial_stiffness_variation"]
     if cfza and CFz_N_per_m:
@@ -62,7 +63,7 @@ def fit_nonuniformity(f, CFz_N_per_m: float | None = None, label: str = "", n_it
         for _ in range(n_iter):
             b = rc - product_phasors(a, b, orders) / CFz_N_per_m
         terms = [((c, n), complex(b[0, n - 1]) if c == RUNOUT else p) for (c, n), p in terms]
-    return Nonuniformity(tuple(e for (c, n), p in terms for e in unit_nonuniformity(c, n, p).effects), label)
+    return fit_nonuniformity([t for t, _ in terms], [p for _, p in terms], label)
 
 
 def rms_per_channel(measured: np.ndarray, model: np.ndarray) -> dict:
@@ -85,7 +86,7 @@ def confirm_gain(params, base, ext, obs) -> dict:
         if f is base and name == "extended":          # cause none: the extended model is the baseline
             sims[name] = sims["baseline"]
             continue
-        nu = fit_nonuniformity(f, params.CFz_N_per_m, name)
+        nu = product_corrected_nonuniformity(f, params.CFz_N_per_m, name)
         sims[name] = confirm(ContactLaw(params, nu), Iw, obs.speeds_kmh, obs.orders)
     rms = {k: rms_per_channel(obs.values, s["phasors"]) for k, s in sims.items()}
 

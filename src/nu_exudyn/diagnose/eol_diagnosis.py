@@ -28,6 +28,7 @@ from ..models.contact import ContactLaw
 from ..params.tyre import load_tyre
 from .car_prediction import HUB_FZ, bands, end_of_line_car
 from .causes import fit_nonuniformity, plant
+from ..analysis.periodic import product_phasors
 from .confirm import rig_phasors
 from .hsu_diagnosis import CONFIRM_REL
 from .predict import CUSTOMER_SPEEDS_KMH
@@ -62,17 +63,6 @@ def _arrays(records, orders):
                 if c.phase_rad is not None:
                     rfv[i, j] = c.phasor()
     return rr, rfv, rr_amp, rfv_amp
-
-
-def product_phasors(a, b, orders, n_grid: int = 64) -> np.ndarray:
-    """Order phasors of the product a(phi) b(phi) of two harmonic series given by their phasors
-    (tyre, order) in the convention x = Im(X e^{i n phi}); vectorised over tyres."""
-    phi = np.arange(n_grid) * 2 * np.pi / n_grid
-    E = np.exp(1j * np.outer(orders, phi))                      # (order, grid)
-    xa = np.imag(np.nan_to_num(a) @ E)
-    xb = np.imag(np.nan_to_num(b) @ E)
-    c = (xa * xb) @ np.conj(E).T / n_grid                      # (tyre, order): mean of x e^{-i n phi}
-    return 2j * c
 
 
 def channel_sd(rr, rfv) -> tuple:
