@@ -132,3 +132,27 @@ def test_unknown_corner_for_a_tyre_body():
     from nu_exudyn.errors import InputError
     with pytest.raises(InputError, match="unknown corner"):
         RollingCar(tyre_models={"front": "rigid_ring"})
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="open point: the rigid ring on the car does not settle to rolling at 5-50 "
+                   "km/h (its twist; front-left spin rate -32 rad/s at 20 km/h against V/re0 = 17 rad/s)")
+def test_ring_car_rolls_at_20_kmh():
+    tyre = load_tyre("radial_vehicle")
+    out = straight_run(tyre, named_nonuniformity("runout", tyre), 20.0, tyre_model="rigid_ring")
+    assert out["Fz_periodicity_error"] <= 0.01
+
+
+def test_a_car_that_does_not_roll_is_a_failed_point_naming_its_spin(monkeypatch):
+    """The guard on the shared equilibrium: a spin rate far from V / re0 (here a reversed one, as the ring car
+    reaches at 20 km/h) stops the point with a message naming it, not a confusing period error later."""
+    import nu_exudyn.rigs.full_vehicle as fv
+    tyre = load_tyre("radial_vehicle")
+    real = fv.rolling_equilibrium
+
+    def reversed_spin(*args, **kwargs):
+        state, Omega, sim, wall = real(*args, **kwargs)
+        return state, -Omega, sim, wall
+    monkeypatch.setattr(fv, "rolling_equilibrium", reversed_spin)
+    with pytest.raises(RuntimeError, match=r"did not settle to rolling at 80 km/h: front-left spin rate -"):
+        straight_run(tyre, named_nonuniformity("runout", tyre), 80.0)

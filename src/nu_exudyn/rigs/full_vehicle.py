@@ -82,6 +82,7 @@ SOLVE_EVERY = 5             # revolutions that miss the tolerance before an extr
 MAX_REVOLUTIONS = 40
 MAX_EXTENSIONS = 1          # method="settle": one continuation, twice as long
 MAX_STEP_S = 1e-3
+SPIN_TOL = 0.25             # the equilibrium's front-left spin rate within this of V / re0, else no rolling
 STEPS_PER_ORDER = 25        # steps in the period of the highest significant order
 STEPS_PER_MODE = 20         # steps in the period of the highest mode of interest
 STAGGER_LIMIT_PER_S2 = 2e4  # h <= (V / sigma) / this: the staggered slip update feeds the wheel's spin-slip
@@ -336,6 +337,13 @@ class StraightRunRig:
             return None, self.settle_s, self.V / self.law.re0_m
         state, Omega, self.shared_start_s, _ = rolling_equilibrium(self.speed_kmh, self.case, self.tyre,
                                                                    self.tyre_model, self.settle_s)
+        rolling = self.V / self.law.re0_m
+        if not abs(Omega / rolling - 1.0) <= SPIN_TOL:
+            # a spin rate far from V / re0 is no rolling equilibrium (the rigid ring's twist at 5-50 km/h
+            # does not settle: -32 rad/s at 20 km/h); its "period" would be meaningless or negative
+            raise RuntimeError(f"the uniform car did not settle to rolling at {self.speed_kmh:g} km/h: front-left "
+                               f"spin rate {Omega:.4g} rad/s against V / re0 = {rolling:.4g} rad/s "
+                               f"(tyre body {self.tyre_model})")
         self.start_run_s, self.start_steps = 0.0, 0
         if self.start_kind == "twin":
             twin, N = twin_at_speed(self.tyre, self.case, self.speed_kmh,
