@@ -183,17 +183,7 @@ def onto_constraints(mbs, state):
 def monodromy(twin, T: float) -> np.ndarray:
     """The twin's state transition over T (x = [eta, eta', s], the homogeneous eq. 2: exp(A T))."""
     from scipy.linalg import expm
-    r, m = twin.Kn.shape[0], twin.Ss.shape[0]
-    Minv = np.linalg.inv(twin.Mn)
-    A = np.zeros((2 * r + m, 2 * r + m))
-    A[:r, r:2 * r] = np.eye(r)
-    A[r:2 * r, :r] = -Minv @ twin.Kn
-    A[r:2 * r, r:2 * r] = -Minv @ twin.Dn
-    A[r:2 * r, 2 * r:] = Minv @ twin.Rs
-    A[2 * r:, :r] = twin.Sq
-    A[2 * r:, r:2 * r] = twin.Sv
-    A[2 * r:, 2 * r:] = twin.Ss
-    return expm(A * T)
+    return expm(twin.state_matrix() * T)
 
 
 def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout):

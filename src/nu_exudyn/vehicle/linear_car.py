@@ -182,8 +182,8 @@ class TwinAtSpeed:
         order = np.argsort(lam[keep])
         return np.sqrt(lam[keep][order]) / (2 * math.pi), vec[:, keep][:, order].real
 
-    def damped_modes_hz(self) -> np.ndarray:
-        """Damped frequencies [Hz] of the whole linear system (eq. 2 homogeneous), slip states included."""
+    def state_matrix(self) -> np.ndarray:
+        """A of the homogeneous eq. 2 as a first-order system x' = A x, x = [eta, eta', s]."""
         r, m = self.Kn.shape[0], self.Ss.shape[0]
         Minv = np.linalg.inv(self.Mn)
         A = np.zeros((2 * r + m, 2 * r + m))
@@ -194,7 +194,11 @@ class TwinAtSpeed:
         A[2 * r:, :r] = self.Sq
         A[2 * r:, r:2 * r] = self.Sv
         A[2 * r:, 2 * r:] = self.Ss
-        lam = np.linalg.eigvals(A)
+        return A
+
+    def damped_modes_hz(self) -> np.ndarray:
+        """Damped frequencies [Hz] of the whole linear system (eq. 2 homogeneous), slip states included."""
+        lam = np.linalg.eigvals(self.state_matrix())
         return np.sort(lam.imag[lam.imag > 2 * math.pi * 0.05]) / (2 * math.pi)
 
 
