@@ -109,3 +109,43 @@ def test_skipped_and_failed_points_are_recorded(tyre, monkeypatch):
     assert by_speed.loc[60.0, "status"] == "failed" and "solver diverged" in by_speed.loc[60.0, "error"]
     for v in (30.0, 90.0):
         assert by_speed.loc[v, "status"] == "skipped" and "lift-off" in by_speed.loc[v, "error"]
+
+
+@pytest.mark.parametrize("tm, speed_kmh", [("single_point", 40.0), ("rigid_ring", 120.0)])
+def test_solved_periodic_state_is_the_one_waiting_reaches(tyre, tm, speed_kmh):
+    """The solve mode (revolution map + extrapolation, the rig's default) against the limit it replaces:
+    the transient waited out from static equilibrium over the slowest mode's time to 1/1000 and then
+    checked at a tenfold tighter tolerance."""
+    from dataclasses import replace
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    from nu_exudyn.rigs import quarter_car as qc
+    from nu_exudyn.rigs.steady import steady_point
+    nu = named_nonuniformity("runout+stiffness", tyre, 0.0)
+    solved_rig = QuarterCarRig(tyre, nu, speed_kmh * KMH, tm)
+    solved = steady_point(solved_rig)
+    waited_rig = QuarterCarRig(tyre, nu, speed_kmh * KMH, tm)
+    x0, _, Om = waited_rig.start()
+    modes = waited_rig.eigenmodes()
+    slowest = min(m["damping_ratio"] * 2 * math.pi * m["freq_hz"] for m in modes if m["freq_hz"] > 0.1)
+    waited_rig.start = lambda: (x0, qc.SETTLE_FACTOR / slowest, Om)
+    waited = steady_point(waited_rig, replace(waited_rig.periodicity, solve_every=0, tolerance=1e-3))
+    assert solved.converged and waited.converged
+    assert solved.simulated_s < 0.5 * waited.simulated_s
+    a, b = solved.scalars(), waited.scalars()
+    for k in ("Fz_pp_N", "Fx_pp_N", "Fz_h1_N", "az_body_pp_mps2"):
+        assert a[k] == pytest.approx(b[k], rel=5e-3), k
+
+
+def test_revolution_map_vector_round_trip():
+    """The angles enter as differences to the contact angle; setting a vector back keeps the state's own
+    contact angle (the map's iterate has no cyclic part)."""
+    from nu_exudyn.rigs._inplane import CyclicState
+    cs = CyclicState(4, (1, 3), 3)                   # q = [z, theta_w, x, theta_r], ref theta_r
+    state = [0.1, 10.0, 0.2, 10.5, 1.0, 2.0, 3.0, 4.0, 0.01]
+    z = cs.vector(state)
+    assert list(z) == pytest.approx([0.1, 0.2, -0.5, 1.0, 2.0, 3.0, 4.0, 0.01])
+    moved = [0.1, 10.0 + 2 * math.pi, 0.2, 10.5 + 2 * math.pi, 1.0, 2.0, 3.0, 4.0, 0.01]
+    assert cs.vector(moved) == pytest.approx(z)
+    back = cs.with_vector(moved, z + 1.0)
+    assert back[3] == moved[3] and back[1] == pytest.approx(moved[3] - 0.5 + 1.0)
+    assert back[0] == pytest.approx(1.1) and back[-1] == pytest.approx(1.01)

@@ -30,6 +30,43 @@ def place(body, M, K, D, carrier_idx, offset):
     return tuple(rows)
 
 
+class CyclicState:
+    """The iterate of the revolution map (steady's solve mode) of a state [q..., q_t..., u] whose angle
+    coordinates (the wheel's spin, a ring's rotation) grow by 2 pi every revolution: the angles enter as
+    differences to the contact body's angle ``ref`` (a ring's twist is a real state), ``ref`` itself is
+    left out, everything else is kept."""
+
+    def __init__(self, n: int, angle_rows, ref: int):
+        self.n, self.ref = int(n), int(ref)
+        self.others = tuple(sorted(int(i) for i in set(angle_rows) if i is not None and i != ref))
+        self.keep = tuple(i for i in range(self.n) if i != self.ref and i not in self.others)
+
+    def vector(self, state) -> np.ndarray:
+        s = np.asarray(state, float)
+        q = s[:self.n]
+        return np.concatenate([q[list(self.keep)], q[list(self.others)] - q[self.ref], s[self.n:]])
+
+    def with_vector(self, state, z) -> list:
+        s = np.array(state, float)
+        z = np.asarray(z, float)
+        k, o = len(self.keep), len(self.others)
+        s[list(self.keep)] = z[:k]
+        s[list(self.others)] = s[self.ref] + z[k:k + o]
+        s[self.n:] = z[k + o:]
+        return [float(x) for x in s]
+
+
+class RevolutionMap:
+    """Mixin of the rigs built on :class:`InPlaneSystem`: the solve mode's ``state_vector`` and
+    ``with_state_vector`` (rigs.steady) from the rig's ``cyclic_state`` (a :class:`CyclicState`)."""
+
+    def state_vector(self, state) -> np.ndarray:
+        return self.cyclic_state.vector(state)
+
+    def with_state_vector(self, state, z):
+        return self.cyclic_state.with_vector(state, z)
+
+
 def block_arrays(rows, q, v):
     """Block coordinates (rows of arrays; a held coordinate is 0) from system coordinate arrays."""
     zero = np.zeros_like(np.asarray(q[0], float))

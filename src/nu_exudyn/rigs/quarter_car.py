@@ -26,20 +26,26 @@ from ..models.tyre_body import couple, tyre_body
 from ..params.quarter_car import QuarterCarParams, load_quarter_car
 from ..params.tyre import TyreParams, load_tyre
 from ..results import Result
-from ._inplane import InPlaneSystem, block_arrays, place
+from ._inplane import CyclicState, InPlaneSystem, RevolutionMap, block_arrays, place
 from .steady import Periodicity
 
 SETTLE_FACTOR = math.log(1000.0)    # starts from static equilibrium: the full forced transient must die
+# the periodic state is solved (rigs.steady's solve mode: reduced-rank extrapolation over the revolution
+# map), so only the fastest part of the start's transient is waited for: a tenth of the time the slowest
+# mode needs to fall to 1/1000 (the rest is removed by the jumps); measured on runout + stiffness at
+# 2-150 km/h, both tyre bodies: 1-5x less wall than waiting, pp amplitudes within 0.2 % of it
+SOLVE_SETTLE_FRACTION = 0.1
+SOLVE_EVERY = 4                     # revolutions per jump: removes the 3 slowest modes left (body, hop, slip)
 CARRIER_ROWS = (None, 1, 2)         # the rim's x (held), z (the hub's) and spin in q
 
 
-class QuarterCarRig:
+class QuarterCarRig(RevolutionMap):
     """One quarter-car operating point: tyre set and body, non-uniformity, speed."""
 
     #: the issue's stated tolerance (1 % of peak-to-peak, as the full car's). The fixed axle's 0.1 % is
     #: below what the measure resolves here: runout + stiffness at 140 km/h stays at 0.13 % after 137 s
     #: simulated (block-to-block scatter of the angle resampling, not a transient that waiting removes)
-    periodicity = Periodicity(tolerance=0.01)
+    periodicity = Periodicity(tolerance=0.01, solve_every=SOLVE_EVERY, max_revolutions=80)
 
     def __init__(self, tyre: TyreParams | None = None, nonuniformity: Nonuniformity | None = None,
                  speed_mps: float = 10.0, tyre_model: str = "single_point",
@@ -64,6 +70,7 @@ class QuarterCarRig:
         self.names = ("body_z", "hub_z", "wheel_spin") + self.body.coordinates
         self.M, self.K, self.D_lin = self._matrices()
         self.contact_rows = tuple(self.rows[i] for i in self.body.contact_slots)
+        self.cyclic_state = CyclicState(self.n, (self.rows[2], self.contact_rows[2]), self.contact_rows[2])
 
     # ---- structure ---------------------------------------------------------------------------------
     def _matrices(self):
@@ -117,7 +124,8 @@ class QuarterCarRig:
         modes = self.eigenmodes()
         rates = [m["damping_ratio"] * 2 * math.pi * m["freq_hz"] for m in modes if m["freq_hz"] > 0.1]
         rates.append(self.V / (2 * self.tyre.sigma_kappa_m))
-        return x0, SETTLE_FACTOR / max(min(rates), 1e-3), self.Omega0
+        settle = SETTLE_FACTOR / max(min(rates), 1e-3)
+        return x0, settle * (SOLVE_SETTLE_FRACTION if self.periodicity.solve_every else 1.0), self.Omega0
 
     def run(self, t_end: float, x0, period_s: float) -> Result:
         s = self.solver

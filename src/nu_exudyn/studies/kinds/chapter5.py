@@ -11,6 +11,13 @@ from .base import KMH, StudyKind, grid_range
 
 
 FV_SPEEDS = grid_range(5.0, 150.0, 5.0)      # issue 6: 0-150 km/h at 5 km/h (a car at 0 km/h does not roll)
+# the nonlinear car's own speeds (its points are the report's cost): the twin carries the 5 km/h grid,
+# the nonlinear car runs 5 km/h apart where the car resonates on the Campbell diagram -- body modes
+# (order 1 at 8-13 km/h), the wheel hop at orders 4..2 (20-40 km/h) and 1 (~78 km/h) -- and every
+# 10-30 km/h between, so that each resonance has its own points and neighbours on both sides (the
+# conclusions' peak-over-trough windows) and the twin is checked over the whole range
+FV_NONLINEAR_SPEEDS = (5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 40.0, 50.0, 60.0, 70.0, 75.0, 80.0, 85.0, 90.0,
+                       100.0, 120.0, 150.0)
 FV_QUICK = (80.0,)                      # the wheel-hop speed: one full-car point per curve in quick runs
 POINT_COLUMNS = ("model", "tyre_model", "nonuniformity", "phase_rad", "speed_kmh")
 
@@ -114,8 +121,8 @@ class Chapter5(StudyKind):
 
     def grid(self, study, quick):
         speeds = super().grid(study, quick)
-        # the full car (every tyre body on the front-left wheel) has its own (5 km/h) speed grid
-        fv = list(FV_QUICK if quick else FV_SPEEDS)
+        # the full car (every tyre body on the front-left wheel) has its own speed grid
+        fv = list(FV_QUICK if quick else FV_NONLINEAR_SPEEDS)
         return [(model, tm, name, ph, v) for model in study.models for tm in study.tyre_models
                 for name in study.nonuniformity_names for ph in study.phases_rad
                 for v in (fv if model == "full_vehicle" else speeds)]
