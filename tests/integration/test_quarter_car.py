@@ -149,3 +149,23 @@ def test_revolution_map_vector_round_trip():
     back = cs.with_vector(moved, z + 1.0)
     assert back[3] == moved[3] and back[1] == pytest.approx(moved[3] - 0.5 + 1.0)
     assert back[0] == pytest.approx(1.1) and back[-1] == pytest.approx(1.01)
+
+
+def test_linear_start_is_already_periodic(tyre):
+    """The start on the linearised car's harmonic-balance response: its first revolution already carries
+    the steady state's force variation (a start from static equilibrium carries the whole transient)."""
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    from nu_exudyn.rigs.steady import steady_point
+    nu = named_nonuniformity("runout+stiffness", tyre, 0.0)
+    rig = QuarterCarRig(tyre, nu, 40.0 * KMH, "single_point")
+    steady = steady_point(rig).scalars()
+    first = {}
+    for linear in (True, False):
+        r = QuarterCarRig(tyre, nu, 40.0 * KMH, "single_point")
+        r.linear_start = linear
+        x0, settle, Om = r.start()
+        assert settle == 0.0 or not linear
+        res = r.run(2 * math.pi / Om, x0, 2 * math.pi / Om)
+        first[linear] = np.ptp(r.output_channels({k: np.asarray(res[k]) for k in r.state_channels})["Fz"])
+    assert first[True] == pytest.approx(steady["Fz_pp_N"], rel=0.02)
+    assert abs(first[False] / steady["Fz_pp_N"] - 1) > 0.05

@@ -67,6 +67,55 @@ class RevolutionMap:
         return self.cyclic_state.with_vector(state, z)
 
 
+def periodic_start(nonuniform: "InPlaneSystem", uniform: "InPlaneSystem", x0, Omega: float,
+                   samples: int = 128) -> list:
+    """A start on the linearised system's periodic response (harmonic balance, orders 1..samples/2 - 1).
+
+    ``x0`` = [q, q_t, u] is the uniform tyre's steady rolling state (q_t constant: the angles turn at
+    their rate, nothing else moves) and ``uniform`` the same system with a uniform tyre. The forcing is
+    what the non-uniformity adds along that motion over one revolution; the linearisation is the
+    uniform forces' Jacobian at x0 (central differences). Per order k, with s = i k Omega:
+    (s^2 M + s D + K - A_q - s A_v) Q - A_u U = F_k and (s - G_u) U - (G_q + s G_v) Q = G_k, A and G the
+    force and tread-rate derivatives. Removes the forced transient a start from x0 would have to wait out.
+    """
+    n = nonuniform.n
+    x0 = np.asarray(x0, float)
+    q0, v0, u0 = x0[:n], x0[n:2 * n], float(x0[2 * n])
+
+    def both(system, x):
+        f, g = system.forces(0.0, x[:n], x[n:2 * n], float(x[2 * n]))
+        return np.append(np.asarray(f, float), g)
+
+    J = np.zeros((n + 1, 2 * n + 1))
+    for j in range(2 * n + 1):
+        h = 1e-7 * max(1.0, abs(x0[j]))
+        dx = np.zeros(2 * n + 1)
+        dx[j] = h
+        J[:, j] = (both(uniform, x0 + dx) - both(uniform, x0 - dx)) / (2 * h)
+    T = 2 * np.pi / Omega
+    t = np.arange(samples) * T / samples
+    forcing = np.array([both(nonuniform, np.concatenate([q0 + v0 * tj, v0, [u0]]))
+                        - both(uniform, np.concatenate([q0 + v0 * tj, v0, [u0]])) for tj in t])
+    F = np.fft.rfft(forcing, axis=0) / samples            # forcing = sum_k F_k e^{ik Omega t} + c.c.
+    A_q, A_v, A_u = J[:n, :n], J[:n, n:2 * n], J[:n, 2 * n]
+    G_q, G_v, G_u = J[n, :n], J[n, n:2 * n], J[n, 2 * n]
+    y = np.zeros(2 * n + 1)
+    for k in range(1, samples // 2):
+        if not np.any(np.abs(F[k]) > 0.0):
+            continue
+        s = 1j * k * Omega
+        S = np.zeros((n + 1, n + 1), complex)
+        S[:n, :n] = s * s * nonuniform.M + s * nonuniform.D + nonuniform.K - A_q - s * A_v
+        S[:n, n] = -A_u
+        S[n, :n] = -(G_q + s * G_v)
+        S[n, n] = s - G_u
+        Z = np.linalg.solve(S, F[k])
+        y[:n] += 2 * Z[:n].real
+        y[n:2 * n] += 2 * (s * Z[:n]).real
+        y[2 * n] += 2 * Z[n].real
+    return [float(v) for v in x0 + y]
+
+
 def block_arrays(rows, q, v):
     """Block coordinates (rows of arrays; a held coordinate is 0) from system coordinate arrays."""
     zero = np.zeros_like(np.asarray(q[0], float))

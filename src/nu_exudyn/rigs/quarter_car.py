@@ -26,14 +26,15 @@ from ..models.tyre_body import couple, tyre_body
 from ..params.quarter_car import QuarterCarParams, load_quarter_car
 from ..params.tyre import TyreParams, load_tyre
 from ..results import Result
-from ._inplane import CyclicState, InPlaneSystem, RevolutionMap, block_arrays, place
+from ._inplane import CyclicState, InPlaneSystem, RevolutionMap, block_arrays, periodic_start, place
 from .steady import Periodicity
 
 SETTLE_FACTOR = math.log(1000.0)    # starts from static equilibrium: the full forced transient must die
 # the periodic state is solved (rigs.steady's solve mode: reduced-rank extrapolation over the revolution
-# map), so only the fastest part of the start's transient is waited for: a tenth of the time the slowest
-# mode needs to fall to 1/1000 (the rest is removed by the jumps); measured on runout + stiffness at
-# 2-150 km/h, both tyre bodies: 1-5x less wall than waiting, pp amplitudes within 0.2 % of it
+# map) from the linearised quarter car's periodic response (_inplane.periodic_start), so nothing is waited
+# for; without that start, a tenth of the time the slowest mode needs to fall to 1/1000 (the jumps remove
+# the rest). Measured on runout + stiffness at 2-150 km/h, both tyre bodies, against waiting 10x longer at
+# a 0.1 % tolerance: 0.5-3 s simulated instead of 4.4-11.5 s, pp amplitudes within the 1 % tolerance
 SOLVE_SETTLE_FRACTION = 0.1
 SOLVE_EVERY = 4                     # revolutions per jump: removes the 3 slowest modes left (body, hop, slip)
 CARRIER_ROWS = (None, 1, 2)         # the rim's x (held), z (the hub's) and spin in q
@@ -46,6 +47,7 @@ class QuarterCarRig(RevolutionMap):
     #: below what the measure resolves here: runout + stiffness at 140 km/h stays at 0.13 % after 137 s
     #: simulated (block-to-block scatter of the angle resampling, not a transient that waiting removes)
     periodicity = Periodicity(tolerance=0.01, solve_every=SOLVE_EVERY, max_revolutions=80)
+    linear_start = True      # start on the linearised car's periodic response (else from static equilibrium)
 
     def __init__(self, tyre: TyreParams | None = None, nonuniformity: Nonuniformity | None = None,
                  speed_mps: float = 10.0, tyre_model: str = "single_point",
@@ -121,11 +123,17 @@ class QuarterCarRig(RevolutionMap):
         n = self.n
         _, v_own = self.body.static_state(self.F_static, self.Omega0)
         x0 = [0.0] * n + [0.0, 0.0, self.Omega0, *v_own] + [0.0]
+        if self.linear_start and not self.nonuniformity.is_uniform:
+            uniform = QuarterCarRig(self.tyre, Nonuniformity(), self.V, self.tyre_model, car=self.car,
+                                    solver=self.solver)
+            x0 = periodic_start(self._system(), uniform._system(), x0, self.Omega0)
         modes = self.eigenmodes()
         rates = [m["damping_ratio"] * 2 * math.pi * m["freq_hz"] for m in modes if m["freq_hz"] > 0.1]
         rates.append(self.V / (2 * self.tyre.sigma_kappa_m))
         settle = SETTLE_FACTOR / max(min(rates), 1e-3)
-        return x0, settle * (SOLVE_SETTLE_FRACTION if self.periodicity.solve_every else 1.0), self.Omega0
+        if self.periodicity.solve_every:
+            settle = 0.0 if self.linear_start else SOLVE_SETTLE_FRACTION * settle
+        return x0, settle, self.Omega0
 
     def run(self, t_end: float, x0, period_s: float) -> Result:
         s = self.solver
