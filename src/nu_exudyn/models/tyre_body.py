@@ -41,6 +41,16 @@ CARRIER = ("x", "z", "theta")
 #: implicit step, whose numerical damping takes those modes out
 RING_LOCK_N_PER_M = 2.0e7
 RING_LOCK_NM_PER_RAD = 2.0e6
+#: the full car advances the slip states staggered (vehicle.rolling: from the last step's state), which
+#: feeds the ring's coupled spin / longitudinal slip mode (~110 Hz: ring inertia against the stiff
+#: residual contact) a negative damping proportional to the step. Its own damping is the sidewall
+#: dampers' (cx/m + crot/I) plus the slip relaxation V/sigma, so a step is stable below
+#: (cx/m + crot/I + V/sigma) / this gain. MEASURED on the car (radial_vehicle ring, growth rate of the
+#: ~110 Hz content from the rolling start, zero crossing between two steps): 0.34 ms at 5 km/h, 0.40 at
+#: 10, 0.54 at 20, 0.88 at 50 km/h, a straight line in V/sigma with intercept 78 1/s (cx/m + crot/I:
+#: 72) and slope 1 / 2.8e5 s^2. At 1 ms (the equilibrium's earlier step) 5-50 km/h grow: at 20 km/h at
+#: 36 1/s, which reversed the spin within 0.25 s (issue 15 item 5)
+RING_STAGGER_GAIN_PER_S2 = 2.8e5
 
 
 class TyreBody:
@@ -82,6 +92,12 @@ class TyreBody:
     def decay_rates(self) -> list:
         """Decay rates [1/s] of the body's own modes on a fixed rim (how long its transient lasts)."""
         return []
+
+    def stagger_limit_s(self, relaxation_rate_per_s: float) -> float:
+        """The largest step [s] at which a staggered slip update (the full car's, vehicle.rolling) keeps
+        the body's own spin / slip mode stable, at the slip relaxation rate V / sigma [1/s]; inf: the
+        contact acts on the carrier (whose own loop the rig bounds)."""
+        return float("inf")
 
     # ---- forces ---------------------------------------------------------------------------------
     def contact(self, phi, Omega, vx, r, u):
@@ -182,6 +198,10 @@ class RigidRing(TyreBody):
     def decay_rates(self):
         r = self.ring
         return [r.sidewall_cx_Ns_per_m / (2 * r.ring_mass_kg), r.sidewall_crot_Nms_per_rad / (2 * r.ring_Iyy_kgm2)]
+
+    def stagger_limit_s(self, relaxation_rate_per_s):
+        # the mode's own damping: twice the sidewalls' decay rates plus the relaxation (RING_STAGGER_GAIN_PER_S2)
+        return (2.0 * sum(self.decay_rates()) + float(relaxation_rate_per_s)) / RING_STAGGER_GAIN_PER_S2
 
     def attach(self, carrier: WheelCarrier) -> WheelCarrier:
         """A ring body at the wheel centre (mass, tilt inertia; its spin is a ``Node1D`` as the wheel's)

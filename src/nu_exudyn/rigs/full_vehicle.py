@@ -51,7 +51,11 @@ mode of interest (wheel hop ~15 Hz, the rigid ring's in-plane modes when the rin
 :data:`STEPS_PER_LAG` in the tyre's lag time sigma / V (the staggered slip states are first order in
 h V / sigma: at 150 km/h a 1 ms step moved the amplitudes by more than 2 % when halved), and at walking
 speed h <= (V / sigma) / :data:`STAGGER_LIMIT_PER_S2` (the staggering destabilises the lightly damped
-spin-slip loop: at 5 km/h a 1 ms step diverges slowly, 0.49 ms converges).
+spin-slip loop: at 5 km/h a 1 ms step diverges slowly, 0.49 ms converges), and a tyre body with its own
+spin (the rigid ring) below its own limit over :data:`STAGGER_MARGIN` (:func:`body_step`: the ring's
+~110 Hz spin / slip mode: 0.25 ms at 20 km/h, 0.16 ms at 5 km/h). The uniform rolling equilibrium is settled at
+:func:`body_step` too (1 ms for the single point): at 1 ms the ring's mode grew at 36 1/s at 20 km/h and
+reversed the ring's spin within the settling (issue 15 item 5), which no extrapolation recovers.
 
 ``method="settle"`` keeps the earlier settle-and-window run (4 s of settling from the standstill car at
 the speed, a window of at least 2 s split into synchronously averaged halves after a joint trend
@@ -88,6 +92,9 @@ STEPS_PER_MODE = 20         # steps in the period of the highest mode of interes
 STAGGER_LIMIT_PER_S2 = 2e4  # h <= (V / sigma) / this: the staggered slip update feeds the wheel's spin-slip
                             # mode (~20 Hz) negative damping ~ h, its own damping is V / sigma; measured
                             # at 5 km/h: 1 ms grows from the equilibrium, 0.49 and 0.25 ms converge
+STAGGER_MARGIN = 2.0        # a tyre body's own staggering limit (TyreBody.stagger_limit_s, its neutral step)
+                            # over this: the wheel's rule above sits twice below its neutral step (5 km/h:
+                            # 1 ms grows at 0.05 1/s), and so does the body's
 STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the staggered slip update is first
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
@@ -141,12 +148,24 @@ def highest_mode_hz(tyre, tyre_model: str) -> float:
     return f
 
 
-def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.inf) -> float:
+def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.inf, body_s: float = math.inf) -> float:
     """The car's time step [s] from the physics (module docstring): ``period_s`` of the wheel, the
-    profile's highest significant ``order``, the highest mode of interest ``mode_hz`` and the tyre's
-    lag time ``lag_s`` = sigma / V."""
+    profile's highest significant ``order``, the highest mode of interest ``mode_hz``, the tyre's
+    lag time ``lag_s`` = sigma / V and the tyre body's own staggering bound ``body_s`` (:func:`body_step`)."""
     return min(MAX_STEP_S, period_s / order / STEPS_PER_ORDER, 1.0 / mode_hz / STEPS_PER_MODE,
-               lag_s / STEPS_PER_LAG, 1.0 / (lag_s * STAGGER_LIMIT_PER_S2) if math.isfinite(lag_s) else math.inf)
+               lag_s / STEPS_PER_LAG, 1.0 / (lag_s * STAGGER_LIMIT_PER_S2) if math.isfinite(lag_s) else math.inf,
+               body_s)
+
+
+def body_step(tyre, tyre_model: str, speed_kmh: float) -> float:
+    """The largest step [s], at most :data:`MAX_STEP_S`, that keeps the front-left tyre body's own spin /
+    slip mode stable under the staggered slip update with the margin :data:`STAGGER_MARGIN`
+    (:meth:`~nu_exudyn.models.tyre_body.TyreBody.stagger_limit_s`): :data:`MAX_STEP_S` for the single
+    point (its loop is the wheel's, bounded in :func:`car_step`)."""
+    from ..models.tyre_body import tyre_body
+    from ..params.tyre import load_tyre
+    body = tyre_body(tyre_model, load_tyre(tyre))
+    return min(MAX_STEP_S, body.stagger_limit_s(speed_kmh / 3.6 / body.law.constants.sigma) / STAGGER_MARGIN)
 
 
 _EQUILIBRIA = {}
@@ -154,13 +173,13 @@ _EQUILIBRIA = {}
 
 def equilibrium_parts(speed_kmh: float, case: str, tyre, tyre_model: str, settle_s: float) -> dict:
     """The key parts of the rolling equilibrium (:func:`.equilibrium_store.key_parts`): every file the
-    car reads, the speed, the step, the settling and the code."""
+    car reads, the speed, the step (:func:`body_step`), the settling and the code."""
     from ..models.magic_formula import MagicFormulaTyre
     from ..params.tyre import load_tyre
     from ..params.vehicle import load_vehicle
     from ..paths import vehicle_dir
     from . import equilibrium_store as store
-    return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, MAX_STEP_S,
+    return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, body_step(tyre, tyre_model, speed_kmh),
                            load_vehicle().source_file, vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
                            sorted((vehicle_dir() / "dampers").glob("*.csv")))
 
@@ -182,7 +201,7 @@ def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, sett
         found = store.load(root, parts) if root is not None else None
         if found is None:
             car = RollingCar(case=case, tyre=params, preload=_preload(case), tyre_models={"fl": tyre_model})
-            found = _settle_and_polish(car, speed_kmh, settle_s)
+            found = _settle_and_polish(car, speed_kmh, settle_s, body_step(params, tyre_model, speed_kmh))
             if root is not None:
                 store.save(root, parts, *found)
         if len(_EQUILIBRIA) >= 32:
@@ -191,9 +210,9 @@ def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, sett
     return _EQUILIBRIA[key]
 
 
-def _settle_and_polish(car, speed_kmh: float, settle_s: float):
-    """(state, front-left spin rate, simulated s, wall s) of the uniform ``car`` at the speed: settled
-    for ``settle_s`` from the standstill car set to the speed, then :data:`POLISH_ROUNDS` rounds of
+def _settle_and_polish(car, speed_kmh: float, settle_s: float, step_s: float = MAX_STEP_S):
+    """(state, front-left spin rate, simulated s, wall s) of the uniform ``car`` at the speed, stepping
+    at ``step_s``: settled for ``settle_s`` from the standstill car set to the speed, then :data:`POLISH_ROUNDS` rounds of
     :data:`POLISH_CHUNKS` runs of :data:`POLISH_CHUNK_S`, each round ending in a reduced-rank
     extrapolation of the chunk map to its fixed point (the uniform car's state is stationary, so any
     chunk length is a period; see ``steady.rre``). What the settling leaves are a few slow modes (the
@@ -201,18 +220,18 @@ def _settle_and_polish(car, speed_kmh: float, settle_s: float):
     settling left 0.9 N peak-to-peak of hub Fx a revolution, which alone spent 1 % of a 0.9 mm runout's
     21 N for three revolutions of every point; 0.5 s and three rounds leave 0.015 N (5 km/h: 0.016 N of
     Fx, 0.023 N of Fz; two rounds left 0.25 N of Fz there)."""
-    res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+    res = car.run(speed_kmh, settle_s, step_s=step_s)
     sim, wall = float(settle_s), float(res.meta["wall_s"])
     state, smap = car.get_state(), CarStateMap(car)
     for _ in range(POLISH_ROUNDS):
         zs = [smap.vector(state)]
         for _ in range(POLISH_CHUNKS):
-            res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)
+            res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=step_s, initial_state=state)
             state = car.get_state()
             zs.append(smap.vector(state))
             sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
         state = smap.with_vector(state, rre(zs))
-    res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)   # its spin rate, settled
+    res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=step_s, initial_state=state)   # its spin rate, settled
     sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
     return car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]), sim, wall
 
@@ -317,6 +336,7 @@ class StraightRunRig:
         self.speed_kmh, self.settle_s, self.keep_lane = float(speed_kmh), float(settle_s), keep_lane
         self.V = self.speed_kmh / 3.6
         self.mode_hz = highest_mode_hz(tyre, tyre_model)
+        self.body_step_s = body_step(tyre, tyre_model, self.speed_kmh)
         self.fixed_step_s = step_s if step_s is not None else (MAX_STEP_S if method == "settle" else None)
         self.step_s = None           # the step of the last run
         self.shared_start_s = 0.0    # simulated s of the shared rolling equilibrium (solve)
@@ -339,8 +359,9 @@ class StraightRunRig:
                                                                    self.tyre_model, self.settle_s)
         rolling = self.V / self.law.re0_m
         if not abs(Omega / rolling - 1.0) <= SPIN_TOL:
-            # a spin rate far from V / re0 is no rolling equilibrium (the rigid ring's twist at 5-50 km/h
-            # does not settle: -32 rad/s at 20 km/h); its "period" would be meaningless or negative
+            # a spin rate far from V / re0 is no rolling equilibrium (the rigid ring settled at a step
+            # beyond its staggering limit reversed its spin: -32 rad/s at 20 km/h, see body_step); its
+            # "period" would be meaningless or negative
             raise RuntimeError(f"the uniform car did not settle to rolling at {self.speed_kmh:g} km/h: front-left "
                                f"spin rate {Omega:.4g} rad/s against V / re0 = {rolling:.4g} rad/s "
                                f"(tyre body {self.tyre_model})")
@@ -365,7 +386,7 @@ class StraightRunRig:
         """The step of a run whose highest significant order has period ``period_s``."""
         if self.fixed_step_s is not None:
             return float(self.fixed_step_s)
-        return car_step(period_s, 1, self.mode_hz, self.law.constants.sigma / self.V)
+        return car_step(period_s, 1, self.mode_hz, self.law.constants.sigma / self.V, self.body_step_s)
 
     def run(self, t_end: float, x0, period_s: float) -> Result:
         """The car over [0, t_end] from state ``x0`` (None: the standstill car set to the speed), at
