@@ -134,13 +134,63 @@ def test_unknown_corner_for_a_tyre_body():
         RollingCar(tyre_models={"front": "rigid_ring"})
 
 
+def test_ring_car_rolls_at_the_step_of_its_staggering_limit():
+    """Issue 15 item 5: the ring's spin / slip mode (~110 Hz) under the car's staggered slip update. At
+    20 km/h the car rolling from its start at the ring's step (rigs.full_vehicle.body_step) keeps the
+    ring spinning at V / re (the rolling kinematics, not the implementation's output), with its ~110 Hz
+    content decaying; at the 1 ms step the equilibrium used to settle at, the same start reverses the
+    spin within 0.3 s (the bug: -32 rad/s at 20 km/h)."""
+    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, body_step
+    speed, T = 20.0, 0.3
+    car = RollingCar(tyre=TYRE, preload=_preload("unloaded"), tyre_models={"fl": "rigid_ring"})
+    rolling = speed / 3.6 / car.tyres["fl"].law.re0_m
+    h = body_step(TYRE, "rigid_ring", speed)
+    assert 0.15e-3 < h < 0.5 * MAX_STEP_S
+
+    def fast(res, a, b):        # rms of the spin rate's content above 50 Hz over [a, b) s
+        t, om = res["time"], res["fl_Omega_radps"]
+        x = om[(t >= a) & (t < b)]
+        X = np.fft.rfft(x - x.mean())
+        X[np.fft.rfftfreq(x.size, t[1] - t[0]) < 50.0] = 0.0
+        return float(np.sqrt(np.mean(np.fft.irfft(X, x.size) ** 2)))
+
+    res = car.run(speed, T, step_s=h)
+    assert abs(res["fl_Omega_radps"][-1] / rolling - 1.0) < 1e-3
+    assert fast(res, 0.2, 0.3) < fast(res, 0.05, 0.15)
+    coarse = car.run(speed, T, step_s=MAX_STEP_S)
+    assert fast(coarse, 0.2, 0.3) > 10 * fast(coarse, 0.05, 0.15)
+    assert np.min(coarse["fl_Omega_radps"]) < 0.0
+
+
+def test_step_bound_of_a_tyre_body():
+    """The single point adds no bound of its own (its loop is the wheel's, in car_step); the ring's
+    grows with the slip relaxation V / sigma, from the sidewalls' damping at standstill."""
+    from nu_exudyn.models.tyre_body import tyre_body
+    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, STAGGER_MARGIN, body_step
+    assert body_step(TYRE, "single_point", 5.0) == MAX_STEP_S
+    ring = tyre_body("rigid_ring", load_tyre(TYRE))
+    r = ring.ring
+    own = r.sidewall_cx_Ns_per_m / r.ring_mass_kg + r.sidewall_crot_Nms_per_rad / r.ring_Iyy_kgm2
+    steps = [body_step(TYRE, "rigid_ring", v) for v in (5.0, 20.0, 50.0)]
+    assert steps == sorted(steps) and steps[-1] < MAX_STEP_S
+    # a straight line in V / sigma whose intercept is the sidewalls' damping of the ring's spin and x
+    slope = ring.stagger_limit_s(1.0) - ring.stagger_limit_s(0.0)
+    assert ring.stagger_limit_s(0.0) / slope == pytest.approx(own)
+    V = 20.0 / 3.6
+    assert steps[1] == pytest.approx(ring.stagger_limit_s(V / ring.law.constants.sigma) / STAGGER_MARGIN)
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="open point: the rigid ring on the car does not settle to rolling at 5-50 "
-                   "km/h (its twist; front-left spin rate -32 rad/s at 20 km/h against V/re0 = 17 rad/s)")
 def test_ring_car_rolls_at_20_kmh():
+    """Issue 15 item 5: the ring car's 20 km/h point reaches the periodicity tolerance, and far below the
+    ring's modes (80-110 Hz against a 2.8 Hz wheel) its hub Fz amplitude is the single-point car's."""
     tyre = load_tyre("radial_vehicle")
-    out = straight_run(tyre, named_nonuniformity("runout", tyre), 20.0, tyre_model="rigid_ring")
-    assert out["Fz_periodicity_error"] <= 0.01
+    nonuni = named_nonuniformity("runout", tyre)
+    out = straight_run(tyre, nonuni, 20.0, tyre_model="rigid_ring")
+    assert out["converged"] and out["Fz_periodicity_error"] <= 0.01
+    assert abs(out["speed_mean_kmh"] - 20.0) < 0.05
+    single = straight_run(tyre, nonuni, 20.0)
+    assert out["Fz_amp_N"] == pytest.approx(single["Fz_amp_N"], rel=0.03)
 
 
 def test_a_car_that_does_not_roll_is_a_failed_point_naming_its_spin(monkeypatch):
