@@ -195,7 +195,7 @@ def test_ring_car_rolls_at_20_kmh():
 
 def test_a_car_that_does_not_roll_is_a_failed_point_naming_its_spin(monkeypatch):
     """The guard on the shared equilibrium: a spin rate far from V / re0 (here a reversed one, as the ring car
-    reaches at 20 km/h) stops the point with a message naming it, not a confusing period error later."""
+    reached at 20 km/h when settled beyond its staggering limit) stops the point with a message naming it, not a confusing period error later."""
     import nu_exudyn.rigs.full_vehicle as fv
     tyre = load_tyre("radial_vehicle")
     real = fv.rolling_equilibrium
