@@ -207,10 +207,10 @@ class LinearCar:
     speed by :meth:`at_speed` (see the module docstring)."""
 
     def __init__(self, tyre="radial_vehicle", case="unloaded", vehicle=None, preload=None, nonuniform_corner="fl",
-                 release_steering=False):
+                 release_steering=False, mf_file=None):
         from .rolling_car import RollingCar
         self.car = car = RollingCar(vehicle=vehicle, case=case, tyre=tyre, preload=preload,
-                                    nonuniform_corner=nonuniform_corner)
+                                    nonuniform_corner=nonuniform_corner, mf_file=mf_file)
         if release_steering:        # issue 17: the hands-off steering wheel (eq. 3.1 with no driver torque)
             car.fv.axles["front"].rack.release()
         self.corner = nonuniform_corner
