@@ -107,11 +107,11 @@ def _order1(res, corner, key, t_from):
     return complex(c[0], c[1])       # a sin + b cos = Im((a + i b) e^{i phi})
 
 
-def _straight(corner, effects, speed_kmh=80.0, t_end=2.0):
+def _straight(corner, effects, speed_kmh=80.0, t_end=2.0, mf_file=None):
     from nu_exudyn.rigs.full_vehicle import _preload
     from nu_exudyn.vehicle.rolling_car import RollingCar
     car = RollingCar(vehicle=_centred_car(), nonuniformity=Nonuniformity(tuple(effects)), nonuniform_corner=corner,
-                     preload=_preload("unloaded"))
+                     preload=_preload("unloaded"), mf_file=mf_file)
     return car.run(speed_kmh, t_end)
 
 
@@ -145,3 +145,148 @@ def test_the_mirror_tyre_on_the_front_right_mirrors_the_car_at_every_instant():
     for k in ("hub_Fy_N", "rack_force_N", "ay_mps2"):
         scale = float(np.max(np.abs(left[k])))
         assert float(np.max(np.abs(left[k] + right[k]))) < 1e-3 * scale, k
+
+
+# ---- lateral leakage of an in-plane non-uniformity (issue 17, acceptance point 3) ----
+#: PAC2002's side-force shifts at zero slip (S_Hy, S_Vy at nominal load and their load variation)
+FY_OFFSETS = ("PHY1", "PHY2", "PVY1", "PVY2")
+#: every camber term of the pure side force (camber thrust, its load variation, Ky, muy and Ey with camber)
+FY_CAMBER = ("PHY3", "PVY3", "PVY4", "PKY3", "PDY3", "PEY3", "PEY4")
+
+
+def _tir_without(tmp_path, keys):
+    """A test-local copy of the car's Magic Formula file with ``keys`` set to 0 (the shipped data stay)."""
+    import re
+    from nu_exudyn.models.magic_formula import MagicFormulaTyre
+    from nu_exudyn.paths import vehicle_dir
+    text = (vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE).read_text()
+    for k in keys:
+        text, n = re.subn(rf"^({k}\s*=\s*)\S+", r"\g<1>0", text, flags=re.M)
+        assert n == 1, k
+    path = tmp_path / f"without_{len(keys)}.tir"
+    path.write_text(text)
+    return path
+
+
+def _leakage_shares(res, corner="fl", mf_file=None, t0=1.0):
+    """The order-1 hub Fy of a run split into named sources, each computed here: the wheel's lateral
+    inertia (hub force less tyre force: the corner's bodies below the hub accelerate sideways as the
+    suspension moves the wheel laterally with its bounce), and the tyre's side force linearised about
+    the run's mean state with partial derivatives of the Magic Formula taken here: slip angle (the lagged
+    alpha' of the wheel's scrub velocity and steer), camber (its change with bounce), load at zero slip
+    (the PAC2002 offsets S_Hy, S_Vy and the camber thrust varying with Fz) and load at the static slip
+    angle (the loaded car's toe: Ky varies with Fz). Returns (shares, hub Fy, hub Fz phasors)."""
+    from nu_exudyn.models.magic_formula import MagicFormulaTyre
+    mf = MagicFormulaTyre.from_file(mf_file, side="left" if corner[1] == "l" else "right")
+    t = res["time"]
+    late = t >= t0
+    ph = {q: _order1(res, corner, f"{corner}_{q}", t0) for q in ("Fy_N", "Fz_N", "alpha_rad", "gamma_rad", "kappa")}
+    x0 = {q: float(np.mean(res[f"{corner}_{q}"][late])) for q in ("kappa", "alpha_rad", "gamma_rad", "Fz_N")}
+
+    base = {"kappa": x0["kappa"], "alpha": x0["alpha_rad"], "gamma": x0["gamma_rad"], "Fz": x0["Fz_N"]}
+
+    def d(arg, h, **at):
+        """Partial derivative of the Magic Formula's Fy in ``arg`` at the mean state (``at``: changed inputs)."""
+        x = {**base, **at}
+        return (mf.forces(**{**x, arg: x[arg] + h})[1] - mf.forces(**{**x, arg: x[arg] - h})[1]) / (2 * h)
+    hub = _order1(res, corner, "hub_Fy_N", t0)
+    dFz_zero_slip = d("Fz", 1.0, alpha=0.0)
+    shares = {"wheel lateral inertia": hub - ph["Fy_N"],
+              "slip angle (scrub, steer)": d("alpha", 1e-5) * ph["alpha_rad"],
+              "camber": d("gamma", 1e-5) * ph["gamma_rad"],
+              "load at zero slip (offsets, camber thrust)": dFz_zero_slip * ph["Fz_N"],
+              "load at the static slip (toe)": (d("Fz", 1.0) - dFz_zero_slip) * ph["Fz_N"],
+              "longitudinal slip": d("kappa", 1e-6) * ph["kappa"]}
+    return shares, hub, _order1(res, corner, "hub_Fz_N", t0)
+
+
+def test_in_plane_hub_fy_is_the_wheels_lateral_motion_and_nothing_else():
+    """Acceptance point 3 made precise. Radial runout 0.9 mm on the front left of the symmetric car at
+    80 km/h: the hub's order-1 Fy is not below 1 % of its Fz (about 13 %), because a McPherson wheel moves
+    sideways and steers as it bounces. Split into its named sources (:func:`_leakage_shares`), the wheel's
+    lateral inertia and the slip angle its motion gives the tyre carry it; the static side forces (the
+    PAC2002 offsets, camber thrust, the loaded car's toe) varying with the load are a few per cent of it;
+    what no source explains (the lateral non-uniformity code among it) is below 1 % of the hub Fz."""
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    nu = named_nonuniformity("runout", load_tyre(TYRE), None)
+    shares, hub, hub_fz = _leakage_shares(_straight("fl", nu.effects))
+    Fz = abs(hub_fz)
+    assert abs(hub) > 0.05 * Fz
+    assert abs(hub - sum(shares.values())) < 0.01 * Fz
+    assert abs(shares["wheel lateral inertia"]) > 0.04 * Fz
+    assert abs(shares["slip angle (scrub, steer)"]) > 0.04 * Fz
+    static = sum(shares[k] for k in ("camber", "load at zero slip (offsets, camber thrust)",
+                                     "load at the static slip (toe)", "longitudinal slip"))
+    assert abs(static) < 0.03 * Fz
+
+
+def _twin_runout_fy(mf_file):
+    """The twin at 80 km/h with runout 0.9 mm on the front left: (hub Fy, hub Fz, tyre slip-angle
+    share Ky alpha', wheel inertia share m_w omega^2 y_w) of order 1, the last two from the twin's state
+    (alpha' of the front left, the wheel centre's lateral displacement) and the Magic Formula's Ky here."""
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    from nu_exudyn.rigs.full_vehicle import _preload
+    from nu_exudyn.vehicle.linear_car import OUTPUTS, LinearCar, effect_inputs
+    nu = named_nonuniformity("runout", load_tyre(TYRE), None)
+    lc = LinearCar(tyre=TYRE, preload=_preload("unloaded"), mf_file=mf_file)
+    twin = lc.at_speed(80.0)
+    (k, w), = effect_inputs(nu, twin.Omega0_radps).items()
+    omega = k * twin.Omega0_radps
+    y = twin.response(omega, w)
+    eta, s = twin.state_response(omega, w)
+    fl = lc.car.tyres["fl"]
+    alpha = s[2 * list(lc.car.tyres).index("fl") + 1]
+    y_wheel = (lc.N.T @ eta)[lc.tyre_columns["fl"][0][1]]
+    m_w = sum(m for _, m in fl.masses)
+    names = list(OUTPUTS)
+    return (y[names.index("Fy")], y[names.index("Fz")], fl.mf.cornering_stiffness(fl.last["Fz_N"]) * alpha,
+            m_w * omega ** 2 * y_wheel)
+
+
+def test_twin_hub_fy_of_runout_is_the_wheels_motion_not_the_static_side_forces(tmp_path):
+    """The frequency-domain twin (linearised where the slip angles are zero, so without the loaded car's
+    toe): radial runout's order-1 hub Fy with the shipped Magic Formula file and with a copy that has no
+    side-force offsets (PHY1, PHY2, PVY1, PVY2) and no camber terms are within 5 % of each other (the static
+    side forces are not its source); in the copy -- the limit in which only the wheel's own motion is left --
+    the hub Fy is the tyre's slip-angle response and the wheel's lateral inertia, computed here, within 1 %
+    of the hub Fz."""
+    shipped, fz, _, _ = _twin_runout_fy(None)
+    bare, fz_bare, slip, inertia = _twin_runout_fy(_tir_without(tmp_path, FY_OFFSETS + FY_CAMBER))
+    assert abs(shipped) > 0.05 * abs(fz)
+    assert abs(bare - shipped) < 0.05 * abs(shipped)
+    assert abs(bare - slip - inertia) < 0.01 * abs(fz_bare)
+    assert min(abs(slip), abs(inertia)) > 0.04 * abs(fz_bare)
+
+
+def _runout_run(corner, mf_file=None):
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    return _straight(corner, named_nonuniformity("runout", load_tyre(TYRE), None).effects, mf_file=mf_file)
+
+
+@pytest.mark.slow
+def test_leakage_variants_remove_their_share_and_the_mirror_car_mirrors_it(tmp_path):
+    """The nonlinear car, runout on the front left at 80 km/h, against two variants. (1) A tyre without
+    side-force offsets and camber terms: the shares that need them (camber, load at zero slip) vanish, the
+    hub Fy falls by what they carried (within 1 % of the hub Fz), and what is left -- the wheel's inertia,
+    its slip angle and the loaded car's toe -- explains it within 1 % of the hub Fz. (2) The mirrored car
+    (the same tyre on the front right): hub Fy -1 times the front left's within 3 %, each share mirrored.
+    The twin's hub Fy (no static toe) is the car's within 10 %."""
+    left = _leakage_shares(_runout_run("fl"))
+    bare_file = _tir_without(tmp_path, FY_OFFSETS + FY_CAMBER)
+    bare = _leakage_shares(_runout_run("fl", bare_file), mf_file=bare_file)
+    right = _leakage_shares(_runout_run("fr"), corner="fr")
+    shares, hub, fz = left
+    Fz = abs(fz)
+    b_shares, b_hub, b_fz = bare
+    for k in ("camber", "load at zero slip (offsets, camber thrust)"):
+        assert abs(b_shares[k]) < 1e-3 * Fz, k
+    removed = shares["camber"] + shares["load at zero slip (offsets, camber thrust)"]
+    assert abs((hub - b_hub) - removed) < 0.01 * Fz
+    assert abs(b_hub - sum(b_shares.values())) < 0.01 * Fz
+    r_shares, r_hub, r_fz = right
+    assert abs(r_fz - fz) < 0.03 * Fz
+    assert abs(r_hub + hub) < 0.03 * abs(hub)
+    for k, v in shares.items():
+        assert abs(r_shares[k] + v) < 0.03 * abs(hub), k
+    twin, _, _, _ = _twin_runout_fy(None)
+    assert abs(twin) == pytest.approx(abs(hub), rel=0.10)

@@ -9,7 +9,7 @@ chassis CoG position/velocity/acceleration and attitude, the rack's lateral acce
 the chassis at the rack centre, the steering wheel's rotational acceleration, the compliance torque and
 the rack force (:meth:`~.steering.Rack.outputs`; the wheel is held unless the caller released the rack), the front-left hub force (from the equations of motion of the bodies
 below the hub, the wheel and its tyre body's: tyre force + unbalance + weight - m a), and each tyre's
-forces and slips. Any tyre body (:mod:`~nu_exudyn.models.tyre_body`) goes on any corner (``tyre_models``).
+forces, slips and camber. Any tyre body (:mod:`~nu_exudyn.models.tyre_body`) goes on any corner (``tyre_models``).
 """
 from dataclasses import dataclass
 import math
@@ -292,7 +292,7 @@ class RollingCar:
                 "steering_wheel_acc", "steering_torque", "rack_force")
         rec = {k: [] for k in keys}
         for name in self.tyres:
-            for q in ("Fx", "Fy", "Fz", "Omega", "kappa", "alpha", "phi"):
+            for q in ("Fx", "Fy", "Fz", "Omega", "kappa", "alpha", "gamma", "phi"):
                 rec[f"{name}_{q}"] = []
         h = float(step_s)
         counter = [0]
@@ -362,7 +362,8 @@ class RollingCar:
                 o["Fz_N"] = tyre.vertical(mbs_)
                 o["phi_rad"] = tyre.spin_angle(mbs_)
                 for q, k in (("Fx", "Fx_N"), ("Fy", "Fy_N"), ("Fz", "Fz_N"), ("Omega", "Omega_radps"),
-                             ("kappa", "kappa_lag"), ("alpha", "alpha_lag_rad"), ("phi", "phi_rad")):
+                             ("kappa", "kappa_lag"), ("alpha", "alpha_lag_rad"), ("gamma", "gamma_rad"),
+                             ("phi", "phi_rad")):
                     rec[f"{name}_{q}"].append(o[k])
                 if tyre is fl:
                     # the hub holds the corner's bodies below it (wheel, and the tyre body's) against the
@@ -419,7 +420,7 @@ class RollingCar:
                 key = k + "_N"
             elif k.endswith("_Omega"):
                 key = k + "_radps"
-            elif k.endswith(("_alpha", "_phi")):
+            elif k.endswith(("_alpha", "_gamma", "_phi")):
                 key = k + "_rad"
             out[key] = np.asarray(v, float)
             units[key] = "s" if k == "time" else "-" if k.endswith("_kappa") else key.rsplit("_", 1)[-1]
