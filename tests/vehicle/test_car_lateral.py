@@ -107,11 +107,12 @@ def _order1(res, corner, key, t_from):
     return complex(c[0], c[1])       # a sin + b cos = Im((a + i b) e^{i phi})
 
 
-def _straight(corner, effects, speed_kmh=80.0, t_end=2.0, mf_file=None):
+def _straight(corner, effects, speed_kmh=80.0, t_end=2.0, mf_file=None, vehicle=None):
     from nu_exudyn.rigs.full_vehicle import _preload
     from nu_exudyn.vehicle.rolling_car import RollingCar
-    car = RollingCar(vehicle=_centred_car(), nonuniformity=Nonuniformity(tuple(effects)), nonuniform_corner=corner,
-                     preload=_preload("unloaded"), mf_file=mf_file)
+    car = RollingCar(vehicle=vehicle or _centred_car(), nonuniformity=Nonuniformity(tuple(effects)),
+                     nonuniform_corner=corner, preload=_preload("unloaded") if vehicle is None else None,
+                     mf_file=mf_file)
     return car.run(speed_kmh, t_end)
 
 
@@ -220,15 +221,42 @@ def test_in_plane_hub_fy_is_the_wheels_lateral_motion_and_nothing_else():
     assert abs(static) < 0.03 * Fz
 
 
-def _twin_runout_fy(mf_file):
-    """The twin at 80 km/h with runout 0.9 mm on the front left: (hub Fy, hub Fz, tyre slip-angle
-    share Ky alpha', wheel inertia share m_w omega^2 y_w) of order 1, the last two from the twin's state
-    (alpha' of the front left, the wheel centre's lateral displacement) and the Magic Formula's Ky here."""
+def _guided_front(car):
+    """The limit of no first-order kinematic coupling at the ride height (a test-local variant of the
+    car; the shipped data stay): the strut (and steering) axis vertical through the ball joint, and the
+    lower arm's inner joints and the inner tie-rod joint raised by the ride's bump travel (wheel centre
+    against the body at the front axle, from the standing car) above the ball joint and the outer
+    tie-rod joint, so that at the ride height the arm and the tie rod are level. The wheel then moves
+    straight up as it bounces: no camber change, no lateral travel, no bump steer, to first order. What
+    it keeps: the compliances (bushings, steering) and the second-order geometry."""
+    from nu_exudyn.params.vehicle import Hardpoints
+    from nu_exudyn.vehicle.assembly import FullVehicle
+
+    def with_travel(dz):
+        hp = car.front.hardpoints
+        c = dict(zip(hp.names, hp.coords))
+        x, y, z = c["ball_joint"]
+        c["strut_top"] = (x, y, c["strut_top"][2])
+        for k in ("lca_front", "lca_rear", "tierod_inner"):
+            c[k] = (c[k][0], c[k][1], z + dz)
+        c["tierod_outer"] = (c["tierod_outer"][0], c["tierod_outer"][1], z)
+        return replace(car, front=replace(car.front, hardpoints=Hardpoints(hp.names, tuple(c[n] for n in hp.names))))
+    level = with_travel(0.0)
+    st = FullVehicle(level, tyre_free_radius_m=load_tyre(TYRE).rf0_m).static_equilibrium()
+    return with_travel(st["fl_wheel_centre_dz_m"] - st["front_body_dz_m"])
+
+
+def _twin_runout_fy(mf_file=None, vehicle=None):
+    """The twin of the symmetric car (``vehicle``: a variant of it, with its own kerb preload) at 80 km/h
+    with runout 0.9 mm on the front left: (hub Fy, hub Fz, tyre slip-angle share Ky alpha', wheel inertia
+    share m_w omega^2 y_w) of order 1, the last two from the twin's state (alpha' of the front left, the
+    wheel centre's lateral displacement) and the Magic Formula's Ky here."""
     from nu_exudyn.models.catalogue import named_nonuniformity
     from nu_exudyn.rigs.full_vehicle import _preload
     from nu_exudyn.vehicle.linear_car import OUTPUTS, LinearCar, effect_inputs
     nu = named_nonuniformity("runout", load_tyre(TYRE), None)
-    lc = LinearCar(tyre=TYRE, preload=_preload("unloaded"), mf_file=mf_file)
+    lc = LinearCar(tyre=TYRE, vehicle=vehicle or _centred_car(),
+                   preload=_preload("unloaded") if vehicle is None else None, mf_file=mf_file)
     twin = lc.at_speed(80.0)
     (k, w), = effect_inputs(nu, twin.Omega0_radps).items()
     omega = k * twin.Omega0_radps
@@ -246,31 +274,39 @@ def _twin_runout_fy(mf_file):
 def test_twin_hub_fy_of_runout_is_the_wheels_motion_not_the_static_side_forces(tmp_path):
     """The frequency-domain twin (linearised where the slip angles are zero, so without the loaded car's
     toe): radial runout's order-1 hub Fy with the shipped Magic Formula file and with a copy that has no
-    side-force offsets (PHY1, PHY2, PVY1, PVY2) and no camber terms are within 5 % of each other (the static
-    side forces are not its source); in the copy -- the limit in which only the wheel's own motion is left --
-    the hub Fy is the tyre's slip-angle response and the wheel's lateral inertia, computed here, within 1 %
-    of the hub Fz."""
-    shipped, fz, _, _ = _twin_runout_fy(None)
+    side-force offsets (PHY1, PHY2, PVY1, PVY2) and no camber terms differ by less than 1 % of the hub Fz
+    (the static side forces are not its source); in the copy the hub Fy is the tyre's slip-angle response and the
+    wheel's lateral inertia, computed here, within 1 % of the hub Fz. With the front guided so that the
+    wheel moves straight up (:func:`_guided_front`) the hub Fy falls below 15 % of the shipped car's: the
+    first-order suspension kinematics carry the rest; what is left (compliances, second-order geometry) is
+    below 2 % of the hub Fz."""
+    shipped, fz, _, _ = _twin_runout_fy()
     bare, fz_bare, slip, inertia = _twin_runout_fy(_tir_without(tmp_path, FY_OFFSETS + FY_CAMBER))
     assert abs(shipped) > 0.05 * abs(fz)
-    assert abs(bare - shipped) < 0.05 * abs(shipped)
+    assert abs(bare - shipped) < 0.01 * abs(fz)
     assert abs(bare - slip - inertia) < 0.01 * abs(fz_bare)
     assert min(abs(slip), abs(inertia)) > 0.04 * abs(fz_bare)
+    guided, fz_guided, _, _ = _twin_runout_fy(vehicle=_guided_front(_centred_car()))
+    assert abs(guided) < 0.15 * abs(shipped)
+    assert abs(guided) < 0.02 * abs(fz_guided)
 
 
-def _runout_run(corner, mf_file=None):
+def _runout_run(corner, mf_file=None, vehicle=None):
     from nu_exudyn.models.catalogue import named_nonuniformity
-    return _straight(corner, named_nonuniformity("runout", load_tyre(TYRE), None).effects, mf_file=mf_file)
+    return _straight(corner, named_nonuniformity("runout", load_tyre(TYRE), None).effects, mf_file=mf_file,
+                     vehicle=vehicle)
 
 
 @pytest.mark.slow
 def test_leakage_variants_remove_their_share_and_the_mirror_car_mirrors_it(tmp_path):
-    """The nonlinear car, runout on the front left at 80 km/h, against two variants. (1) A tyre without
+    """The nonlinear car, runout on the front left at 80 km/h, against three variants. (1) A tyre without
     side-force offsets and camber terms: the shares that need them (camber, load at zero slip) vanish, the
     hub Fy falls by what they carried (within 1 % of the hub Fz), and what is left -- the wheel's inertia,
-    its slip angle and the loaded car's toe -- explains it within 1 % of the hub Fz. (2) The mirrored car
-    (the same tyre on the front right): hub Fy -1 times the front left's within 3 %, each share mirrored.
-    The twin's hub Fy (no static toe) is the car's within 10 %."""
+    its slip angle and the loaded car's toe -- explains it within 1 % of the hub Fz. (2) The front guided
+    so that the wheel moves straight up (:func:`_guided_front`): the hub Fy falls below 30 % of the shipped
+    car's (the first-order kinematics carried the rest) and the named shares still explain it within 1 %.
+    (3) The mirrored car (the same tyre on the front right): hub Fy -1 times the front left's within 3 %,
+    each share mirrored. The twin's hub Fy (no static toe) is the car's within 10 %."""
     left = _leakage_shares(_runout_run("fl"))
     bare_file = _tir_without(tmp_path, FY_OFFSETS + FY_CAMBER)
     bare = _leakage_shares(_runout_run("fl", bare_file), mf_file=bare_file)
@@ -288,5 +324,8 @@ def test_leakage_variants_remove_their_share_and_the_mirror_car_mirrors_it(tmp_p
     assert abs(r_hub + hub) < 0.03 * abs(hub)
     for k, v in shares.items():
         assert abs(r_shares[k] + v) < 0.03 * abs(hub), k
-    twin, _, _, _ = _twin_runout_fy(None)
+    g_shares, g_hub, g_fz = _leakage_shares(_runout_run("fl", vehicle=_guided_front(_centred_car())))
+    assert abs(g_hub) < 0.30 * abs(hub)
+    assert abs(g_hub - sum(g_shares.values())) < 0.01 * abs(g_fz)
+    twin, _, _, _ = _twin_runout_fy()
     assert abs(twin) == pytest.approx(abs(hub), rel=0.10)
