@@ -18,7 +18,9 @@ def _table():
         for v in (40.0, 80.0, 120.0):
             rows.append({"model": model, "steering": steering, "effect": effect, "speed_kmh": v, "status": "ok",
                          "error": "", "rack_force_pp_N": scale * v, "sw_rim_rms_mps2": scale * v / 100,
-                         "sw_rim_Wh_rms_mps2": scale * v / 120})
+                         "sw_rim_Wh_rms_mps2": scale * v / 120,
+                         "Fx_h1_N": 100.0, "Fy_h1_N": scale * v / 10,
+                         "Fz_h1_N": 300.0 - abs(v - 80.0)})
     return pd.DataFrame(rows)
 
 
@@ -37,3 +39,7 @@ def test_steering_figure_and_caption():
     twin = text[text.index("twin, the effects"):]
     assert twin.index("runout") < twin.index("unbalance")          # largest first
     assert "car, the effects by their largest Wh-weighted shake: lfv 3 m/s2 at 120 km/h" in text
+    # the lateral leakage of the in-plane effects: the twin's first-order hub Fy against the larger of Fx
+    # (100 N) and Fz (300 - |v - 80| N) where that is largest (80 km/h), largest first
+    assert (f"(twin): runout {100 * 2.0 * 80 / 10 / 300:.3g} % at 80 km/h, unbalance {100 * 80 / 10 / 300:.3g} % at "
+            "80 km/h. Not the lateral terms") in text

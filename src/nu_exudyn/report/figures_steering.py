@@ -63,6 +63,17 @@ def steering_caption(ok, summary) -> list[str]:
             parts.append(f"{what}, the effects by their largest Wh-weighted shake: " + ", ".join(
                 f"{e} {shake[e]:.3g} m/s2 at {at.get(e, float('nan')):.0f} km/h"
                 f" (rack {force.get(e, float('nan')):.3g} N pp)" for e in ranked))
+    leak = _by_effect(summary, f"{TWIN}-free", "hub_Fy_to_in_plane_h1")
+    if leak:
+        at = _by_effect(summary, f"{TWIN}-free", "hub_Fy_to_in_plane_h1_speed_kmh")
+        parts.append("in-plane effects alone give the front-left hub a first-order lateral force, against its "
+                     "first-order in-plane force (the larger of Fx and Fz) where that is largest (twin): " + ", ".join(
+                         f"{e} {100 * leak[e]:.3g} % at {at.get(e, float('nan')):.0f} km/h"
+                         for e in sorted(leak, key=lambda e: -leak[e]))
+                     + ". Not the lateral terms (they add exactly zero for an in-plane effect) but the McPherson "
+                     "wheel's own motion: it moves sideways and steers as it bounces, so the hub carries the wheel's "
+                     "lateral inertia and the tyre the slip angle of that motion; the tyre's static side forces "
+                     "varying with the load add a small share (tests/vehicle/test_car_lateral.py splits it by source)")
     if any(k.startswith(f"{CAR}-free.conicity") or k.startswith(f"{CAR}-free.ply_steer") for k in summary):
         parts.append("a constant offset (conicity, ply-steer) pulls but does not shake the wheel: released, the "
                      "wheel turns until the rack force vanishes (delta_sw_mean_rad, yaw_rate_mean_radps in the "

@@ -153,13 +153,15 @@ def steering_phasors(steering, a_rel, a_ay, w, released: bool):
 
 def twin_rows(tyre, nonuniformity, speeds_kmh, steering: str = "free", case: str = "unloaded", orders=ORDERS) -> list:
     """The twin per speed (module docstring): ``rack_force_h{k}_N``, ``sw_acc_h{k}_radps2`` and their
-    peak-to-peak (synthesised from all orders), the hand-arm values."""
+    peak-to-peak (synthesised from all orders), the hand-arm values, the front-left hub's ``Fx_h{k}_N``,
+    ``Fy_h{k}_N`` and ``Fz_h{k}_N``."""
     from ..vehicle.linear_car import OUTPUTS
     if steering not in STEERING:
         raise ValueError(f"steering {steering!r}: expected one of {STEERING}")
     lc = released_twin(tyre, case) if steering == "free" else linear_car(tyre, case)
     s = lc.car.vehicle.steering
     i_rel, i_ay = list(OUTPUTS).index("rack_ay_rel"), list(OUTPUTS).index("ay")
+    i_fx, i_fy, i_fz = (list(OUTPUTS).index(k) for k in ("Fx", "Fy", "Fz"))
     phi = np.arange(SYNTH_POINTS) * 2 * math.pi / SYNTH_POINTS
     rows = []
     for v in speeds_kmh:
@@ -170,7 +172,13 @@ def twin_rows(tyre, nonuniformity, speeds_kmh, steering: str = "free", case: str
         sig = {"sw_acc": np.zeros(SYNTH_POINTS), "rack_force": np.zeros(SYNTH_POINTS)}
         for n in orders:
             row[f"rack_force_h{n}_N"] = row[f"sw_acc_h{n}_radps2"] = 0.0
+            row[f"Fx_h{n}_N"] = row[f"Fy_h{n}_N"] = row[f"Fz_h{n}_N"] = 0.0
         for n, y in order_phasors(twin, nonuniformity).items():
+            if n in orders:
+                # the front-left hub's lateral force beside its in-plane ones: the lateral leakage of an
+                # in-plane effect (the wheel's own out-of-plane motion; tests/vehicle/test_car_lateral.py)
+                for stem, i in (("Fx", i_fx), ("Fy", i_fy), ("Fz", i_fz)):
+                    row[f"{stem}_h{n}_N"] = float(abs(y[i]))
             acc, force = steering_phasors(s, y[i_rel], y[i_ay], n * twin.Omega0_radps, steering == "free")
             for stem, unit, p in (("sw_acc", "radps2", acc), ("rack_force", "N", force)):
                 sig[stem] += np.imag(p * np.exp(1j * n * phi))

@@ -77,7 +77,9 @@ class SteeringWheel(StudyKind):
 
     def summary(self, study, df, params):
         """Per model, steering and effect (``{model}-{steering}.{effect}.*``): the largest rack force
-        peak-to-peak and the largest Wh-weighted rim acceleration of the released wheel, with their speeds."""
+        peak-to-peak and the largest Wh-weighted rim acceleration of the released wheel, with their speeds;
+        for the twin (in-plane effects only) the lateral leakage: the first-order hub Fy against the in-plane hub
+        force (the larger of Fx and Fz) at the speed where that is largest."""
         ok = df[df["status"] == "ok"]
         out = {}
         for (model, steering, effect), g in ok.groupby(["model", "steering", "effect"]):
@@ -90,4 +92,12 @@ class SteeringWheel(StudyKind):
                 i = g["sw_rim_Wh_rms_mps2"].idxmax()
                 out[f"{key}.sw_rim_Wh_rms_max_mps2"] = float(g.loc[i, "sw_rim_Wh_rms_mps2"])
                 out[f"{key}.sw_rim_Wh_rms_max_speed_kmh"] = float(g.loc[i, "speed_kmh"])
+            if model == TWIN and {"Fx_h1_N", "Fy_h1_N", "Fz_h1_N"} <= set(g):
+                # the lateral leakage: order-1 hub Fy against the in-plane hub force (the larger of Fx
+                # and Fz: an effective-radius variation drives Fx, a runout Fz), where that is largest
+                in_plane = g[["Fx_h1_N", "Fz_h1_N"]].max(axis=1)
+                if (in_plane > 0).any():
+                    i = in_plane.idxmax()
+                    out[f"{key}.hub_Fy_to_in_plane_h1"] = float(g.loc[i, "Fy_h1_N"] / in_plane[i])
+                    out[f"{key}.hub_Fy_to_in_plane_h1_speed_kmh"] = float(g.loc[i, "speed_kmh"])
         return out
