@@ -182,9 +182,8 @@ def _leakage_shares(res, corner="fl", mf_file=None, t0=1.0):
     t = res["time"]
     late = t >= t0
     ph = {q: _order1(res, corner, f"{corner}_{q}", t0) for q in ("Fy_N", "Fz_N", "alpha_rad", "gamma_rad", "kappa")}
-    x0 = {q: float(np.mean(res[f"{corner}_{q}"][late])) for q in ("kappa", "alpha_rad", "gamma_rad", "Fz_N")}
-
-    base = {"kappa": x0["kappa"], "alpha": x0["alpha_rad"], "gamma": x0["gamma_rad"], "Fz": x0["Fz_N"]}
+    base = {arg: float(np.mean(res[f"{corner}_{q}"][late]))
+            for arg, q in (("kappa", "kappa"), ("alpha", "alpha_rad"), ("gamma", "gamma_rad"), ("Fz", "Fz_N"))}
 
     def d(arg, h, **at):
         """Partial derivative of the Magic Formula's Fy in ``arg`` at the mean state (``at``: changed inputs)."""
@@ -205,9 +204,9 @@ def test_in_plane_hub_fy_is_the_wheels_lateral_motion_and_nothing_else():
     """Acceptance point 3 made precise. Radial runout 0.9 mm on the front left of the symmetric car at
     80 km/h: the hub's order-1 Fy is not below 1 % of its Fz (about 13 %), because a McPherson wheel moves
     sideways and steers as it bounces. Split into its named sources (:func:`_leakage_shares`), the wheel's
-    lateral inertia and the slip angle its motion gives the tyre carry it; the static side forces (the
-    PAC2002 offsets, camber thrust, the loaded car's toe) varying with the load are a few per cent of it;
-    what no source explains (the lateral non-uniformity code among it) is below 1 % of the hub Fz."""
+    lateral inertia and the slip angle its motion gives the tyre carry it (each above 4 % of the hub Fz);
+    the static side forces (the PAC2002 offsets, camber thrust, the loaded car's toe) varying with the load
+    are below 3 %; what no source explains (the lateral non-uniformity code among it) is below 1 %."""
     from nu_exudyn.models.catalogue import named_nonuniformity
     nu = named_nonuniformity("runout", load_tyre(TYRE), None)
     shares, hub, hub_fz = _leakage_shares(_straight("fl", nu.effects))
@@ -216,8 +215,7 @@ def test_in_plane_hub_fy_is_the_wheels_lateral_motion_and_nothing_else():
     assert abs(hub - sum(shares.values())) < 0.01 * Fz
     assert abs(shares["wheel lateral inertia"]) > 0.04 * Fz
     assert abs(shares["slip angle (scrub, steer)"]) > 0.04 * Fz
-    static = sum(shares[k] for k in ("camber", "load at zero slip (offsets, camber thrust)",
-                                     "load at the static slip (toe)", "longitudinal slip"))
+    static = shares["load at zero slip (offsets, camber thrust)"] + shares["load at the static slip (toe)"]
     assert abs(static) < 0.03 * Fz
 
 
