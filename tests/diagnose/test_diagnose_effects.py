@@ -32,6 +32,8 @@ HIDDEN = {
     # 230 km/h) is fitted since the rotational mode is: test_effective_radius_variation_under_the_ring_twist
     "effective_radius_variation": (Tyre(runout=RUNOUT, re_var=((1, 0.4e-3, -1.0),), sheet=SHEET),
                                    {"re_var_m": 0.4e-3, "re_var_phase_rad": -1.0}),
+    # a tread force (with its moment about the axle, as the truth has it) gives on the free axle the TFV of an
+    # effective-radius variation at every speed (test_diagnose_tangential.py): named "a|b" with it
     "tangential_force_variation": (Tyre(runout=RUNOUT, ft=((1, 60.0, 0.5),), sheet=SHEET),
                                    {"ft_N": 60.0, "ft_phase_rad": 0.5}),
     # a soft ring (vertical sidewall 0.45 x the sheet's, ~65 Hz loaded): orders 2-4 cross it
@@ -69,13 +71,7 @@ def assert_found(d: dict, cause: str, expected: dict):
     assert d["extended"]["rms_residual_N"] <= 0.5 * d["baseline"]["rms_residual_N"]
 
 
-TFV_OPEN = pytest.mark.xfail(strict=False, reason="open point: models.effects.tangential leaves the tread force's "
-                              "moment about the spin axis out; the truth has it, and at time-series speeds (from "
-                              "30 km/h) it makes the Fx of an effective-radius variation: named as that")
-
-
-@pytest.mark.parametrize("cause", [pytest.param(c, marks=TFV_OPEN) if c == "tangential_force_variation" else c
-                                   for c in HIDDEN if c != "radial_stiffness_variation"])
+@pytest.mark.parametrize("cause", [c for c in HIDDEN if c != "radial_stiffness_variation"])
 def test_hidden_effect_is_named_fitted_and_gains(tmp_path, cause):
     tyre, expected = HIDDEN[cause]
     d = diagnose(ts_truth.write(tmp_path / "ts.csv", clean(tyre), seed=1), "bias_ply", exudyn=False).summary

@@ -47,7 +47,7 @@ def test_unbalance_phasor_agrees_with_the_models_centrifugal_force(bias_ply):
     assert f.params()["unbalance_phase_rad"] == pytest.approx(alpha)
     Om = v / 3.6 / bias_ply.re0_m
     phi = np.arange(720) * 2 * np.pi / 720
-    fx, fz = Nonuniformity.mass_unbalance(me, alpha).body_load(phi, Om)
+    fx, fz, _ = Nonuniformity.mass_unbalance(me, alpha).body_load(phi, Om, bias_ply.axle_height_m)
     ph = pl.unit[("mass_unbalance", 1)][0] * p
     for c, force in enumerate((fx, fz)):
         amp, ph_ = harmonics(force[None, :], (1,))[1]

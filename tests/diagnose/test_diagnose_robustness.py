@@ -25,8 +25,14 @@ def _diagnose(tmp_path, rows, tyre="bias_ply"):
     return diagnose(write_csv(tmp_path / "data.csv", rows), tyre, exudyn=False).summary
 
 
+#: causes the data cannot tell apart by nature: on the free axle a tread force gives the TFV of an
+#: effective-radius variation at every speed (test_diagnose_tangential.py), so "a|b" is the right answer
+ALIKE = {"effective_radius_variation": {"tangential_force_variation"}}
+
+
 def assert_found(d, cause, expected):
-    assert d["cause"] == cause, d["discrepancy"]
+    named = set(d["cause"].split("|"))
+    assert cause in named and named <= {cause} | ALIKE.get(cause, set()), d["discrepancy"]
     for key, value in {**expected, "rc_m": RUNOUT[0][1], "rc_phase_rad": RUNOUT[0][2]}.items():
         assert within(d, key, value), (key, d["extended"]["params"][key])
     assert d["gain"]["residual_reduction"] >= 0.5

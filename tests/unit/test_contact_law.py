@@ -90,9 +90,9 @@ def test_unbalance_force_is_centrifugal():
     n = Nonuniformity.mass_unbalance(0.01, 0.4)
     assert n.loads_body and not Nonuniformity.first_harmonic_runout(1e-3).loads_body
     for phi in (0.4, 0.4 + math.pi / 2):
-        fx, fz = n.body_load(phi, 80.0)
-        assert math.hypot(fx, fz) == pytest.approx(0.01 * 80.0 ** 2)
-    fx, fz = n.body_load(0.4, 80.0)       # mass at the contact: pulls the centre down
+        fx, fz, my = n.body_load(phi, 80.0, 0.3)
+        assert math.hypot(fx, fz) == pytest.approx(0.01 * 80.0 ** 2) and my == 0.0   # through the axis
+    fx, fz, _ = n.body_load(0.4, 80.0, 0.3)       # mass at the contact: pulls the centre down
     assert fz == pytest.approx(-0.01 * 80.0 ** 2) and abs(fx) < 1e-12
 
 

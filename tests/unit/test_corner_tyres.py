@@ -10,6 +10,7 @@ from nu_exudyn.models.contact import ContactLaw
 from nu_exudyn.models.effects.lateral_force_variation import LateralForceVariation
 from nu_exudyn.models.effects.mounted import Mounted, mounted
 from nu_exudyn.models.effects.runout import Harmonic, RadialRunout, RunoutProfile
+from nu_exudyn.models.effects.tangential import TangentialForceVariation
 from nu_exudyn.models.effects.unbalance import MassUnbalance
 from nu_exudyn.models.lateral_contact import LateralLaw
 from nu_exudyn.models.nonuniformity import Nonuniformity
@@ -21,25 +22,24 @@ PHI = np.linspace(0.0, 2 * math.pi, 64, endpoint=False)
 
 
 def test_a_mounted_tyre_is_the_tyre_at_the_shifted_angle():
-    """Runout (two orders), an unbalance and an LFV mounted at A: every input at rim angle phi is the
-    unmounted one's at phi + A (the laws evaluated here at both angles)."""
+    """Runout (two orders), an unbalance, a tread force and an LFV mounted at A: every input at rim angle
+    phi is the unmounted one's at phi + A (the laws evaluated here at both angles)."""
     runout = RadialRunout(RunoutProfile(harmonics=(Harmonic(1, 1e-3, 0.3), Harmonic(2, 4e-4, -1.0))))
     ub = MassUnbalance(0.02, 0.4)
     lfv = LateralForceVariation.of_pp({1: 60.0, 3: 20.0}, {1: 0.2})
-    plain = Nonuniformity((runout, ub, lfv))
+    tread = TangentialForceVariation(40.0, -0.6)       # a body load with a moment about the axle
+    plain = Nonuniformity((runout, ub, lfv, tread))
     turned = mounted(plain, A)
     tyre = load_tyre("radial_vehicle")
     law0, law1 = ContactLaw(tyre, plain), ContactLaw(tyre, turned)
     for phi in PHI:
         assert law1.inputs(phi) == pytest.approx(law0.inputs(phi + A), abs=1e-12)
-    fx0, fz0 = plain.body_load(PHI + A, 90.0)
-    fx1, fz1 = turned.body_load(PHI, 90.0)
-    assert np.allclose(fx1, fx0) and np.allclose(fz1, fz0)
+    assert np.allclose(turned.body_load(PHI, 90.0, 0.3), plain.body_load(PHI + A, 90.0, 0.3))
     fy0, mz0 = LateralLaw(plain).evaluate(PHI + A)
     fy1, mz1 = LateralLaw(turned).evaluate(PHI)
     assert np.allclose(fy1, fy0) and np.allclose(mz1, mz0)
     # the body load's order-1 phasor (x = Im(X e^{i phi})) from its samples
-    for p, f in zip(turned.body_load_phasors(90.0)[1], turned.body_load(PHI, 90.0)):
+    for p, f in zip(turned.body_load_phasors(90.0, 0.3)[1], turned.body_load(PHI, 90.0, 0.3)):
         assert p == pytest.approx(2j * np.mean(f * np.exp(-1j * PHI)), abs=1e-9)
     assert mounted(plain, 0.0) is plain
     assert isinstance(turned.effects[0], Mounted) and turned.loads_body

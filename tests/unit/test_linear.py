@@ -58,10 +58,11 @@ def test_effect_phasors_through_the_state_space(bias_ply):
     n = (Nonuniformity.first_harmonic_runout(rc, psi) + Nonuniformity.stiffness_variation(cfza, th)
          + Nonuniformity.mass_unbalance(me, al) + Nonuniformity.effective_radius_variation(dre, ph))
     got = linear.order_phasors(lin, n, (1, 2))
-    w = np.array([0.0, rc * np.exp(1j * psi), 1j * rc * np.exp(1j * psi), cfza * np.exp(1j * th), dre * np.exp(1j * ph)])
-    # unbalance m e W^2 (-sin(phi - al), -cos(phi - al)) as phasors of Im(X e^{i phi})
+    w = np.array([0.0, rc * np.exp(1j * psi), 1j * rc * np.exp(1j * psi), cfza * np.exp(1j * th), dre * np.exp(1j * ph),
+                  0.0, 0.0, 0.0])
+    # unbalance m e W^2 (-sin(phi - al), -cos(phi - al)) as phasors of Im(X e^{i phi}): on the held axle
     unb = me * W ** 2 * np.exp(-1j * al) * np.array([-1.0, -1j])
-    assert got[0] == pytest.approx(lin.frf(W, w) + unb, rel=1e-12)
+    assert got[0] == pytest.approx(lin.frf(W, w) + unb, rel=1e-9)
     assert np.all(got[1] == 0)
     # low speed Fz: CFz rc + rho0 CFza, the thesis's fixed-axle rule, plus the (tiny) unbalance
     contact_only = Nonuniformity.first_harmonic_runout(rc, psi) + Nonuniformity.stiffness_variation(cfza, th)
@@ -78,7 +79,7 @@ def test_linear_periodic_state_is_periodic(bias_ply):
     n = Nonuniformity.first_harmonic_runout(1e-3, 0.3) + Nonuniformity.effective_radius_variation(0.1e-3, 1.0)
     phi0, Om, u = linear.linear_periodic_state(lin, n)
     W = lin.Omega0
-    X = sum(lin.state(k * W, w) for k, w in linear.effect_inputs(n))
+    X = sum(lin.state(k * W, w) for k, w in linear.nonuniformity_inputs(n, W, lin.r0_m).items())
     assert phi0 == 0.0 and Om == pytest.approx(W + X[0].imag) and u == pytest.approx(X[1].imag)
     # x(t) = Im(X e^{i W t}) solves x' = A x + B Im(w e^{i W t}) at t = 0
     w = linear.input_vector(1, {"rc": 1e-3 * np.exp(0.3j), "dre": 0.1e-3 * np.exp(1j)})

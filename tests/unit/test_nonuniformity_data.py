@@ -53,7 +53,7 @@ def test_catalogue_names_and_targets():
     assert combo.terms("cfz")[0].phase_rad == pytest.approx(np.pi)
     assert combo.terms("rc")[0].amplitude == pytest.approx(0.9e-3) and combo.label == "runout+stiffness"
     unb = named_nonuniformity("unbalance", tyre)
-    assert unb.loads_body and unb.body_load(0.0, 10.0)[1] == pytest.approx(-6e-3 * 10.0 ** 2)
+    assert unb.loads_body and unb.body_load(0.0, 10.0, 0.3)[1] == pytest.approx(-6e-3 * 10.0 ** 2)
     for name in ("peak", "harmonic"):
         series = named_nonuniformity(name, tyre).terms("rc")
         assert len(series) > 3

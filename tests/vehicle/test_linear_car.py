@@ -152,6 +152,18 @@ def test_twin_low_speed_fx_is_eq_4_28(tyre):
     assert row["Fx_h1_N"] == pytest.approx(expected, rel=0.05)
 
 
+def test_twin_tread_force_turns_the_wheel_at_walking_speed(tyre):
+    """(c): a tread force's moment about the axle (models/effects/tangential, applied by the car's tyre
+    on the wheel's spin) at walking speed: the spin follows it quasi-statically, Iw dOmega/dt ~ 0, so the
+    contact takes the tread force back and the hub sees almost none of it (the fixed axle's limit,
+    Fx / Ft -> 0 like V^2); a force without its moment would reach the hub whole."""
+    from nu_exudyn.models.effects.tangential import TangentialForceVariation
+    ft = 50.0
+    rows = car_order_response(tyre, Nonuniformity.of(TangentialForceVariation(ft, 0.4)), [0.5, 1.0]).set_index("speed_kmh")
+    assert rows.loc[0.5, "Fx_h1_N"] < 1e-3 * ft
+    assert rows.loc[1.0, "Fx_h1_N"] / rows.loc[0.5, "Fx_h1_N"] == pytest.approx(4.0, rel=0.05)
+
+
 def test_twin_is_linear_and_flags_lift_off(tyre):
     """Doubling an effect doubles every amplitude; a runout large enough to unload the tyre is flagged."""
     small = car_order_response(tyre, Nonuniformity.first_harmonic_runout(0.5e-3), [80.0]).iloc[0]

@@ -37,8 +37,8 @@ from scipy.stats import t as student_t
 
 from ..models.effects import RadialRunout, fitted_effects
 from ..models.effects.base import wrap_angle
-from ..models.linear import linearise_fixed_axle, order_phasors
-from ..models.linear_body import body_inputs, linearise_body_speeds
+from ..models.linear import linearise_fixed_axle, nonuniformity_inputs, order_phasors
+from ..models.linear_body import linearise_body_speeds
 from ..models.nonuniformity import Nonuniformity
 from ..models.tyre_body import RigidRing, residual_stiffness
 
@@ -188,19 +188,21 @@ def body_units(pl: Plant, f_hz: dict | None) -> dict:
         return pl.unit
     key = (round(float(f_hz["Fz"]), 9), round(float(f_hz["Fx"]), 9))
     if key not in pl.ring_cache:
-        if "inputs" not in pl.ring_cache:
-            # every term's input phasor per speed (the body loads grow with the spin rate)
-            pl.ring_cache["inputs"] = {t: np.array([body_inputs(unit_nonuniformity(*t), om)[t[1]]
-                                                    for om in pl.omega0]) for t in pl.unit}
         body = RigidRing(ring_tyre(pl.law.tyre, f_hz))
         lins = linearise_body_speeds(body, pl.speeds_kmh * KMH, pl.Iw)
+        # every term's input phasor per speed (the body loads grow with the spin rate; a tread force's
+        # moment with the ring centre's height, which the sidewall's static deflection sets)
+        r0 = lins[0].r0_m
+        if pl.ring_cache.get("inputs", (None,))[0] != r0:
+            pl.ring_cache["inputs"] = (r0, {t: np.array([nonuniformity_inputs(unit_nonuniformity(*t), om, r0)[t[1]]
+                                                         for om in pl.omega0]) for t in pl.unit})
         A = np.stack([lin.A for lin in lins])[:, None]                      # (speed, 1, m, m)
         om = np.outer(pl.omega0, pl.orders)[..., None, None]                # (speed, order, 1, 1)
         B = np.stack([lin.B for lin in lins])[:, None]
         X = np.linalg.solve(1j * om * np.eye(A.shape[-1]) - A, np.broadcast_to(B, om.shape[:2] + B.shape[2:]))
         H = np.stack([lin.C for lin in lins])[:, None] @ X + np.stack([lin.D for lin in lins])[:, None]
         pl.ring_cache[key] = {(c, n): np.einsum("sij,sj->si", H[:, pl.orders.index(n)], w)
-                              for (c, n), w in pl.ring_cache["inputs"].items()}
+                              for (c, n), w in pl.ring_cache["inputs"][1].items()}
     return pl.ring_cache[key]
 
 

@@ -28,6 +28,9 @@ RIVAL_RMS_RATIO = 1.2      # a rival leaves at most this multiple of the chosen 
 PRACTICAL_FRACTION = 0.10
 MIN_DOF = 1
 MAX_MOVES = 3
+#: BICs closer than this are a tie: equivalent columns (a tread force and an effective-radius variation,
+#: see SEPARATING) differ only by the fit's rounding, and the causes' rank decides instead of the last digits
+BIC_TIE = 1e-3
 
 SEPARATING = {
     frozenset({RUNOUT, "radial_stiffness_variation"}):
@@ -41,8 +44,13 @@ SEPARATING = {
         "the unloaded geometric radial runout (an end-of-line H{k}RR_mm record: RFV beyond CFz x runout is the "
         "stiffness variation), or phases (H{k}RFV_phase_deg with H{k}TFV_phase_deg), or TFV at low speed (below "
         "~60 km/h an effective-radius variation's TFV and the runout's differ in shape; above, they scale alike)",
+    # on the free axle a tread force Ft is the tread deflection Ft / CFx, which relaxes like the slip of the
+    # effective-radius variation Ft (re / CFkappa + i n / CFx): the same TFV at every speed and order
+    # (tests/diagnose/test_diagnose_tangential.py)
     frozenset({"effective_radius_variation", "tangential_force_variation"}):
-        "TFV at a low speed (an effective-radius variation's TFV grows with speed, a tread force does not)",
+        "TFV at a second wheel load (an effective-radius variation's TFV scales with the slip stiffness CFkappa, "
+        "which grows with the load; a tread force's does not): at one load the two give the same TFV at every "
+        "speed",
 }
 DEFAULT_SEPARATING = "more speeds over a wider range, with phases"
 
@@ -119,6 +127,20 @@ def _refit(obs, pl, current: Fit, mv, screened: Fit) -> tuple:
     return (new.bic, mv, new)
 
 
+def _by_bic(tried) -> list:
+    """(bic, move, fit) by BIC; a run of ties (within :data:`BIC_TIE` of the one before) by the causes' rank."""
+    def rank(t):
+        c = _move_cause(t[1])
+        return (CAUSES.index(c) if c in CAUSES else len(CAUSES), t[0])
+    out, run = [], []
+    for t in sorted(tried, key=lambda t: t[0]):
+        if run and t[0] - run[-1][0] > BIC_TIE:
+            out += sorted(run, key=rank)
+            run = []
+        run.append(t)
+    return out + sorted(run, key=rank)
+
+
 def label(move) -> str:
     return RING if move == RING else f"{move[0]} H{move[1]}"
 
@@ -147,7 +169,7 @@ def select(obs: Observations, pl, threshold_N: float, causes=CAUSES) -> dict:
             tried = [(f.bic, mv, f) if b > top else _refit(obs, pl, current, mv, f) for b, mv, f in tried]
         if not tried:
             break
-        tried.sort(key=lambda t: t[0])
+        tried = _by_bic(tried)
         taken = None
         for bic_, mv, new in tried:
             reasons = judge_move(obs, current, new, mv, threshold_N)

@@ -17,9 +17,10 @@ The moment arm drc/dphi is the horizontal shift of the lowest point of the free 
 first harmonic it is the thesis's rc cos(phi), and it generalises that term to any profile.
 Fx and Fz are the forces of the road on the tyre, which the massless single-point tyre passes to the rim.
 The non-uniformity's effects (models/effects) enter only through (rc, drc/dphi, CFz, dre) at phi; they are
-compiled into one fast evaluator when the law is built. An effect that is not a contact force (the mass
-unbalance) is a body load: the rigs add ``Nonuniformity.body_load`` to the body that carries the tyre
-(the rim for the single-point tyre, the ring for the rigid ring).
+compiled into one fast evaluator when the law is built. An effect that is not a contact input (the mass
+unbalance, a tangential tread force) is a body load: the rigs add ``Nonuniformity.body_load`` -- Fx, Fz
+and My, a moment about the spin axis with the sign of My here -- to the body that carries the tyre (the
+rim for the single-point tyre, the ring for the rigid ring; models.tyre_body.TyreBody.contact).
 """
 from dataclasses import dataclass
 import bisect

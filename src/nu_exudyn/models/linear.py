@@ -4,9 +4,12 @@ Two views of the same linearisation:
 * the thesis's closed forms (eqs. 4.26-4.29) in the tyre parameters, and
 * a state-space model ``LinearFixedAxle`` obtained by finite differences of the contact law itself,
   which is what the rest of the package uses (so the linear model cannot drift from the law).
-State x = [Omega~, u]; inputs w = [z, rc, drc/dphi, CFz~, dre] with z the axle-height variation that
-increases the deflection (eq. 4.15: r = r_nom - z), CFz~ the radial-stiffness variation and dre the
-effective-radius variation not tied to runout.
+State x = [Omega~, u]; inputs w = [z, rc, drc/dphi, CFz~, dre, Lx, Lz, Lm] with z the axle-height
+variation that increases the deflection (eq. 4.15: r = r_nom - z), CFz~ the radial-stiffness variation,
+dre the effective-radius variation not tied to runout, and the body load of the non-uniformity
+(models/effects: Lx, Lz on the rim, which the fixed axle holds, and Lm the moment about the spin axis,
+which turns the wheel). The inputs of a non-uniformity, contact channels and body load, come from
+:func:`nonuniformity_inputs`, for this model and for models.linear_body alike.
 """
 from dataclasses import dataclass
 import math
@@ -62,6 +65,7 @@ class LinearFixedAxle:
     D: np.ndarray
     V: float
     Omega0: float
+    r0_m: float        # the rim's centre above the road: the lever arm of a body load at the contact
 
     def frf(self, omega: float, w: np.ndarray) -> np.ndarray:
         """Complex output phasors [Fx, Fz] for the input phasor w at angular frequency omega."""
@@ -92,14 +96,15 @@ def linearise_fixed_axle(law: ContactLaw, V: float, Iw: float, r_nom: float | No
 
     def f(x, w):
         Om, u = x
-        z, rc, drc, dcfz, dre = w
+        z, rc, drc, dcfz, dre, Lx, Lz, Lm = w
         Fx, Fz, dudt, My = contact_core(c, rc, drc, cfz0 + dcfz, dre, Om, V, r_nom - z, u)
-        return np.array([My / Iw, dudt]), np.array([Fx, Fz])
+        # the body load acts on the rim with the contact force (Exudyn's rig: TyreBody.contact)
+        return np.array([(My + Lm) / Iw, dudt]), np.array([Fx + Lx, Fz + Lz])
 
     x0 = np.array([Om0, 0.0])
     w0 = np.zeros(N_INPUTS)
     hx = np.array([1e-6 * max(Om0, 1.0), 1e-9])
-    hw = np.array([1e-9, 1e-9, 1e-9, 1.0, 1e-9])
+    hw = np.array([1e-9, 1e-9, 1e-9, 1.0, 1e-9, 1.0, 1.0, 1.0])
     A = np.zeros((2, 2)); C = np.zeros((2, 2)); B = np.zeros((2, N_INPUTS)); D = np.zeros((2, N_INPUTS))
     for j in range(2):
         e = np.zeros(2); e[j] = hx[j]
@@ -109,10 +114,13 @@ def linearise_fixed_axle(law: ContactLaw, V: float, Iw: float, r_nom: float | No
         e = np.zeros(N_INPUTS); e[j] = hw[j]
         (fp, yp), (fm, ym) = f(x0, w0 + e), f(x0, w0 - e)
         B[:, j] = (fp - fm) / (2 * hw[j]); D[:, j] = (yp - ym) / (2 * hw[j])
-    return LinearFixedAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0)
+    return LinearFixedAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0, r0_m=r_nom)
 
 
-N_INPUTS = 5
+N_CONTACT_INPUTS = 5
+#: input slots of the body load (Lx, Lz, Lm): force on the tread's body and moment about its spin axis
+LOAD_SLOTS = (5, 6, 7)
+N_INPUTS = N_CONTACT_INPUTS + len(LOAD_SLOTS)
 _INDEX = {RC: 1, CFZ: 3, DRE: 4}     # input vector slots of the contact channels (drc/dphi is slot 2)
 
 
@@ -126,9 +134,13 @@ def input_vector(order: int, channels: dict) -> np.ndarray:
     return w
 
 
-def effect_inputs(nonuniformity) -> list:
-    """[(order, w)] of a non-uniformity's contact effects, for the state space above."""
-    return [(n, input_vector(n, chans)) for n, chans in sorted(nonuniformity.contact_phasors().items())]
+def nonuniformity_inputs(nonuniformity, Omega0: float, r0_m: float) -> dict:
+    """{order: input phasor w (N_INPUTS)} of a non-uniformity at spin rate Omega0: its contact channels
+    and its body load (Effect.body_load_phasors, the body's centre r0_m above the road)."""
+    out = {n: input_vector(n, chans) for n, chans in nonuniformity.contact_phasors().items()}
+    for n, ps in nonuniformity.body_load_phasors(Omega0, r0_m).items():
+        out.setdefault(n, np.zeros(N_INPUTS, complex))[list(LOAD_SLOTS)] += ps
+    return dict(sorted(out.items()))
 
 
 def runout_input(order: int, amplitude: complex = 1.0) -> np.ndarray:
@@ -136,20 +148,17 @@ def runout_input(order: int, amplitude: complex = 1.0) -> np.ndarray:
     return input_vector(order, {RC: amplitude})
 
 
-AXLE_INPUT = np.array([1.0, 0.0, 0.0, 0.0, 0.0])
+AXLE_INPUT = np.eye(N_INPUTS)[0]
 
 
 def order_phasors(lin: LinearFixedAxle, nonuniformity, orders) -> np.ndarray:
     """Linear steady-state [Fx, Fz] phasors (order, 2) of the rim forces at the given orders: the contact
-    effects through the state space plus the body loads (which the fixed axle holds directly)."""
+    effects and the body loads through the state space."""
     out = np.zeros((len(orders), 2), complex)
     pos = {n: j for j, n in enumerate(orders)}
-    for n, w in effect_inputs(nonuniformity):
+    for n, w in nonuniformity_inputs(nonuniformity, lin.Omega0, lin.r0_m).items():
         if n in pos:
             out[pos[n]] += lin.frf(n * lin.Omega0, w)
-    for n, (px, pz) in nonuniformity.body_load_phasors(lin.Omega0).items():
-        if n in pos:
-            out[pos[n]] += (px, pz)
     return out
 
 
@@ -158,7 +167,7 @@ def linear_periodic_state(lin: LinearFixedAxle, nonuniformity, axle_z0_m: float 
     """Initial [phi, Omega, u] at phi = 0 on the linear periodic solution (effects plus a sinusoidal axle
     motion z0 sin(2 pi f t)), so that a simulation started there has little transient left."""
     x = np.zeros(2, complex)
-    for n, w in effect_inputs(nonuniformity):
+    for n, w in nonuniformity_inputs(nonuniformity, lin.Omega0, lin.r0_m).items():
         x += lin.state(n * lin.Omega0, w)
     if axle_z0_m:
         x += lin.state(2 * math.pi * axle_freq_hz, AXLE_INPUT * axle_z0_m)

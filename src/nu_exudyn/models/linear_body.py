@@ -10,19 +10,17 @@ is reduced: the twist couples with the tread's slip (the contact's longitudinal 
 and the vertical motion feeds the effective radius, hence Fx.
 
 State x = [q, dq/dt, u] with q = [theta_w, the body's coordinates] (absolute, as the rig's), inputs
-w = [z, rc, drc/dphi, CFz~, dre, Lx, Lz]: the five contact inputs of :mod:`.linear` (z the axle-height
-variation, CFz~ the whole tyre's radial-stiffness variation) and the body load (Lx, Lz) on the body
-that carries the tread (a mass unbalance's centrifugal force).
+w = [z, rc, drc/dphi, CFz~, dre, Lx, Lz, Lm], those of :mod:`.linear` (z the axle-height variation, CFz~
+the whole tyre's radial-stiffness variation; :func:`.linear.nonuniformity_inputs`): the body load
+(Lx, Lz, Lm) acts on the body that carries the tread (a mass unbalance's centrifugal force, a tread force
+with its moment about the spin axis), as in :meth:`TyreBody.contact`.
 """
 from dataclasses import dataclass
 
 import numpy as np
 
 from .contact import contact_core
-from .linear import N_INPUTS as N_CONTACT_INPUTS, input_vector
-
-N_INPUTS = N_CONTACT_INPUTS + 2
-LOAD_SLOTS = (N_CONTACT_INPUTS, N_CONTACT_INPUTS + 1)
+from .linear import LOAD_SLOTS, N_INPUTS, nonuniformity_inputs
 
 
 @dataclass(frozen=True)
@@ -33,6 +31,7 @@ class LinearBodyAxle:
     D: np.ndarray
     V: float
     Omega0: float
+    r0_m: float        # the contact body's centre above the road (static): a body load's lever arm
 
     def transfer(self, omega: float) -> np.ndarray:
         """(2, N_INPUTS) complex rim-force response to every input at angular frequency omega."""
@@ -117,8 +116,8 @@ def linearise_body_speeds(body, speeds_mps, Iw: float, r_nom: float | None = Non
         Jc = (np.array(f[0]) - np.array(f[1])).T / (2 * h)
         F_x = Jc[[0, 1, 3]] @ Sx          # (Fx, Fz, My) of the contact body
         F_w = Jc[[0, 1, 3]] @ Sw
-        F_w[0, LOAD_SLOTS[0]] += 1.0      # the body load acts with the contact force on the same body
-        F_w[1, LOAD_SLOTS[1]] += 1.0
+        for k, slot in enumerate(LOAD_SLOTS):     # the body load acts with the contact on the same body
+            F_w[k, slot] += 1.0
         A = A0.copy()
         A[n:2 * n] += MinvP @ F_x
         A[2 * n] = Jc[2] @ Sx
@@ -127,24 +126,14 @@ def linearise_body_speeds(body, speeds_mps, Iw: float, r_nom: float | None = Non
         B[2 * n] = Jc[2] @ Sw
         C = C0 + Y[:, 2 * n:] @ F_x[:2]
         D = Y[:, 2 * n:] @ F_w[:2]
-        out.append(LinearBodyAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0))
-    return out
-
-
-def body_inputs(nonuniformity, Omega0: float) -> dict:
-    """{order: input phasor w (N_INPUTS)} of a non-uniformity: contact channels and body loads."""
-    out = {}
-    for n, chans in nonuniformity.contact_phasors().items():
-        out.setdefault(n, np.zeros(N_INPUTS, complex))[:N_CONTACT_INPUTS] += input_vector(n, chans)
-    for n, (px, pz) in nonuniformity.body_load_phasors(Omega0).items():
-        out.setdefault(n, np.zeros(N_INPUTS, complex))[list(LOAD_SLOTS)] += (px, pz)
+        out.append(LinearBodyAxle(A=A, B=B, C=C, D=D, V=V, Omega0=Om0, r0_m=float(a0[2])))
     return out
 
 
 def body_order_phasors(lin: LinearBodyAxle, nonuniformity, orders) -> np.ndarray:
     """Linear steady-state rim [Fx, Fz] phasors (order, 2) of the body on the fixed axle."""
     out = np.zeros((len(orders), 2), complex)
-    for n, w in body_inputs(nonuniformity, lin.Omega0).items():
+    for n, w in nonuniformity_inputs(nonuniformity, lin.Omega0, lin.r0_m).items():
         if n in orders:
             out[list(orders).index(n)] += lin.frf(n * lin.Omega0, w)
     return out

@@ -89,22 +89,22 @@ class Nonuniformity:
                     d[ch] = d.get(ch, 0j) + p
         return out
 
-    def body_load(self, phi, Omega):
-        """(Fx, Fz) [N] of all effects on the body that carries the tyre; arrays or scalars."""
-        fx, fz = 0.0 * phi, 0.0 * phi
+    def body_load(self, phi, Omega, r):
+        """(Fx [N], Fz [N], My [N m]) of all effects on the body that carries the tread, its centre r [m]
+        above the road (see :meth:`Effect.body_load`); arrays or scalars."""
+        total = (0.0 * phi,) * 3
         for e in self.effects:
             if e.loads_body:
-                ex, ez = e.body_load(phi, Omega)
-                fx, fz = fx + ex, fz + ez
-        return fx, fz
+                total = tuple(a + b for a, b in zip(total, e.body_load(phi, Omega, r)))
+        return total
 
-    def body_load_phasors(self, Omega0: float) -> dict:
-        """{order: (Fx, Fz) complex} of the body loads in steady rolling at Omega0."""
+    def body_load_phasors(self, Omega0: float, r0: float) -> dict:
+        """{order: (Fx, Fz, My) complex} of the body loads in steady rolling at Omega0, the body's centre
+        r0 above the road."""
         out = {}
         for e in self.effects:
-            for n, (px, pz) in e.body_load_phasors(Omega0).items():
-                ox, oz = out.get(n, (0j, 0j))
-                out[n] = (ox + px, oz + pz)
+            for n, ps in e.body_load_phasors(Omega0, r0).items():
+                out[n] = tuple(a + b for a, b in zip(out.get(n, (0j, 0j, 0j)), ps))
         return out
 
     def __add__(self, other: "Nonuniformity") -> "Nonuniformity":

@@ -85,19 +85,20 @@ class TyreBody:
 
     # ---- forces ---------------------------------------------------------------------------------
     def contact(self, phi, Omega, vx, r, u):
-        """Forces on the contact body (Fx, Fz, du/dt, My): the law at the body's state plus a mass
-        body load of the non-uniformity (a mass unbalance's centrifugal force), which acts on the body that
-        carries the tread."""
+        """Forces on the contact body (Fx, Fz, du/dt, My): the law at the body's state plus the body load
+        of the non-uniformity (a mass unbalance's centrifugal force, a tread force with its moment about
+        the spin axis), which acts on the body that carries the tread; r is that body's centre height."""
         Fx, Fz, dudt, My = self.law(phi, Omega, vx, r, u)
         if self.nonuniformity.loads_body:
-            ux, uz = self.nonuniformity.body_load(phi, Omega)
-            Fx, Fz = Fx + ux, Fz + uz
+            ux, uz, um = self.nonuniformity.body_load(phi, Omega, r)
+            Fx, Fz, My = Fx + ux, Fz + uz, My + um
         return Fx, Fz, dudt, My
 
     def contact_arrays(self, phi, Omega, vx, r, u):
         """:meth:`contact`'s Fx, Fz over state arrays (for post-processing)."""
         f = self.law.evaluate(phi, Omega, vx, r, u)
-        ux, uz = self.nonuniformity.body_load(np.asarray(phi, float), np.asarray(Omega, float))
+        ux, uz, _ = self.nonuniformity.body_load(np.asarray(phi, float), np.asarray(Omega, float),
+                                                 np.asarray(r, float))
         return f["Fx_N"] + ux, f["Fz_N"] + uz
 
     def rim_force(self, q_block, v_block, Fx_contact, Fz_contact):

@@ -79,7 +79,7 @@ def twin_at_speed(tyre, case: str, speed_kmh: float, parts: dict = None, cache_d
         arrays = store.load_arrays(root, twin_parts) if root is not None else None
         if arrays is not None:
             values = {f.name: arrays[f.name] for f in fields(TwinAtSpeed)}
-            for name in ("speed_mps", "Omega0_radps", "static_Fz_N"):
+            for name in ("speed_mps", "Omega0_radps", "static_Fz_N", "r0_m"):
                 values[name] = float(values[name])
             found = (TwinAtSpeed(**values), arrays["N"])
         else:
@@ -104,7 +104,7 @@ def state_phasors(twin, nonuniformity) -> dict:
     """{order: (eta_k, s_k)} of the twin at its speed, every effect through its own inputs, summed."""
     out = {}
     for effect in nonuniformity.effects:
-        for k, w in effect_inputs(effect, twin.Omega0_radps).items():
+        for k, w in effect_inputs(effect, twin.Omega0_radps, twin.r0_m).items():
             eta, s = twin.state_response(k * twin.Omega0_radps, w)
             e0, s0 = out.get(k, (0j, 0j))
             out[k] = (e0 + eta, s0 + s)

@@ -29,7 +29,7 @@ def order_phasors(twin, nonuniformity) -> dict:
     interfaces (contact phasors, body-load phasors), summed (the twin is linear)."""
     out = {}
     for effect in nonuniformity.effects:
-        for k, w in effect_inputs(effect, twin.Omega0_radps).items():
+        for k, w in effect_inputs(effect, twin.Omega0_radps, twin.r0_m).items():
             y = twin.response(k * twin.Omega0_radps, w)
             out[k] = out.get(k, 0j) + y
     return out

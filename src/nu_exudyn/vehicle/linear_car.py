@@ -26,10 +26,11 @@ Vsx = V - Omega re (eqs. 4.4, 4.19); the lagged kappa', alpha' of the Magic-Form
                     tiny step H (its exact exponential update, error ~ |V| H / 2 sigma)
 
 (Fx = CFx u, eq. 4.6; the moment -r Fx - Fz drc/dphi about the axle, eq. 4.11, and the gyroscopic
-moment all come out of ``advance``). The inputs w = (rc, drc/dphi, CFz~, dre, Fx_b, Fz_b) enter through
+moment all come out of ``advance``). The inputs w = (rc, drc/dphi, CFz~, dre, Fx_b, Fz_b, My_b) enter through
 a probe on the non-uniform tyre's law (:class:`ContactLaw` with its ``inputs`` replaced by the probe
-values, eqs. 4.1, 4.12, 4.19) and a body load (the unbalance, on the wheel as in the rolling car), and
-are differentiated the same way: the linearisation cannot drift from the law because it calls it.
+values, eqs. 4.1, 4.12, 4.19) and a body load (the unbalance; a tread force and its moment about the
+axle) on the wheel as in the rolling car, and are differentiated the same way: the linearisation cannot
+drift from the law because it calls it.
 
 Two places where a tangent would not be the rolling car's small-stroke behaviour, so the derivative is
 a central secant: the dampers' lookup curves (bump and rebound slopes differ at v = 0; the central
@@ -80,7 +81,7 @@ import exudyn as exu
 import numpy as np
 
 from ..models.contact import ContactLaw
-from ..models.linear import input_vector
+from ..models.linear import nonuniformity_inputs
 from .eigen import named_frequencies, reaction_stiffness
 from .solver import static_settings
 
@@ -88,7 +89,7 @@ _CUR = exu.ConfigurationType.Current
 _ACC = exu.OutputVariableType.Acceleration
 G_MPS2 = 9.81
 #: input slots of the twin: the contact law's channels (eqs. 4.1, 4.12, 4.19) and the body load
-INPUTS = ("rc", "drc", "cfz", "dre", "body_Fx", "body_Fz")
+INPUTS = ("rc", "drc", "cfz", "dre", "body_Fx", "body_Fz", "body_My")
 #: output name -> unit (the chapter-5 column stems of rigs.full_vehicle.CHANNELS, plus the contact force)
 OUTPUTS = {"Fx": "N", "Fz": "N", "Fy": "N", "ax": "mps2", "ay": "mps2", "az": "mps2", "rack_ay_rel": "mps2",
            "contact_Fz": "N"}
@@ -98,7 +99,7 @@ _EPS_Q, _EPS_V, _EPS_S = 1e-7, 1e-6, 1e-8
 #: tangent would take one segment's slope; the secant over +-0.5 mm takes their mean, the first-harmonic
 #: (describing-function) slope of any stroke beyond ~0.1 mm, which is what the rolling car sees
 _EPS_RHO = 5e-4
-_EPS_W = (_EPS_RHO, 1e-8, 1.0, 1e-8, 1e-3, 1e-3)
+_EPS_W = (_EPS_RHO, 1e-8, 1.0, 1e-8, 1e-3, 1e-3, 1e-3)
 _RATE_STEP_S = 1e-7
 
 
@@ -108,9 +109,9 @@ class _ProbeLoads:
     loads_body = True
 
     def __init__(self):
-        self.value = (0.0, 0.0)
+        self.value = (0.0, 0.0, 0.0)
 
-    def body_load(self, phi, Omega):
+    def body_load(self, phi, Omega, r):
         return self.value
 
 
@@ -130,7 +131,7 @@ class _Probe:
 
     def set(self, w):
         self.w = np.asarray(w, float)
-        self.loads.value = (float(self.w[4]), float(self.w[5]))
+        self.loads.value = (float(self.w[4]), float(self.w[5]), float(self.w[6]))
 
 
 @dataclass
@@ -154,6 +155,7 @@ class TwinAtSpeed:
     Ys: np.ndarray
     Yw: np.ndarray
     static_Fz_N: float
+    r0_m: float             # the non-uniform wheel's loaded radius at the base: a body load's lever arm
 
     def response(self, omega: float, w: np.ndarray) -> np.ndarray:
         """Output phasors (in the order of ``OUTPUTS``) for the input phasor w at angular frequency omega."""
@@ -418,11 +420,12 @@ class LinearCar:
         Ya[0:3] = -m_w * A[[4, 6, 5]]
         Ya[3:7] = A[0:4]
         static_Fz = float(self.tyre.vertical(mbs))
+        r0 = float(self.tyre.last["r_m"])     # recorded by the base-state evaluation above
         return TwinAtSpeed(speed_mps=V, Omega0_radps=Omega0,
                            Mn=N @ self.M @ N.T, Dn=N @ D @ N.T, Kn=N @ K @ N.T, Rs=N @ Rs, Rw=N @ Rw,
                            Sq=Sq @ N.T, Sv=Sv @ N.T, Ss=Ss, Sw=Sw,
                            Yq=outputs(Yq) @ N.T, Yv=outputs(Yv) @ N.T, Ya=Ya @ N.T, Ys=outputs(Ys), Yw=outputs(Yw),
-                           static_Fz_N=static_Fz)
+                           static_Fz_N=static_Fz, r0_m=r0)
 
     def named_modes(self, twin: TwinAtSpeed) -> dict:
         """The twin's undamped modes named as the eigen-analysis names them (body bounce, pitch, roll,
@@ -431,14 +434,8 @@ class LinearCar:
         return named_frequencies(self.car.fv, f, self.N.T @ vec, self.M)
 
 
-def effect_inputs(effect_or_nonuniformity, Omega0: float) -> dict:
-    """{order: input phasor w (INPUTS order)} of a non-uniformity (or one effect): contact channels via
-    ``models.linear.input_vector`` (drc/dphi = i k rc), the body load's phasors in its slots."""
-    out = {}
-    for k, chans in effect_or_nonuniformity.contact_phasors().items():
-        out[k] = np.concatenate([input_vector(k, chans)[1:], [0j, 0j]])
-    for k, (px, pz) in effect_or_nonuniformity.body_load_phasors(Omega0).items():
-        w = out.setdefault(k, np.zeros(len(INPUTS), complex))
-        w[4] += px
-        w[5] += pz
-    return out
+def effect_inputs(effect_or_nonuniformity, Omega0: float, r0_m: float) -> dict:
+    """{order: input phasor w (INPUTS order)} of a non-uniformity (or one effect) at spin rate Omega0 on
+    the loaded radius r0_m: ``models.linear.nonuniformity_inputs`` (drc/dphi = i k rc, the body load's
+    phasors) without the axle-height slot the car does not have."""
+    return {k: w[1:] for k, w in nonuniformity_inputs(effect_or_nonuniformity, Omega0, r0_m).items()}

@@ -272,8 +272,11 @@ class CarTyre:
         Mv = _cross((arm[0] + drc * ex[0], arm[1] + drc * ex[1], arm[2]), (0.0, 0.0, Fz))
         M = [M[0] + Mv[0], M[1] + Mv[1], M[2] + Mv[2] + Mz]
         if self.law.nonuniformity.loads_body:
-            ub_x, ub_z = self.law.nonuniformity.body_load(phi, Omega)
+            # the body load (models/effects) on the contact body: force at its centre, moment about
+            # the spin axis a (positive as Omega, the sign of -r Fx about a above)
+            ub_x, ub_z, ub_m = self.law.nonuniformity.body_load(phi, Omega, r)
             F = [F[i] + ub_x * ex[i] - ub_z * d[i] for i in range(3)]
+            M = [M[i] + ub_m * a[i] for i in range(3)]
         M_axle = _dot(M, a)
         gyro = _cross(w, a)             # -Iyy Omega (omega x a): the hub turns the spinning wheel
         if self._rim_loads is None:     # the contact acts on the rim

@@ -7,8 +7,10 @@ angle phi (a sampled profile is first turned into its harmonics):
     cfz  radial-stiffness variation [N/m], added to CFz0                                 eq. 4.12
     dre  effective-rolling-radius variation not tied to runout [m]                       (4.19)
 A term ``Sinusoid(n, a, p)`` is a sin(n phi + p); its order-n phasor is a e^{ip} (x = Im(X e^{i n phi})),
-which is all the linearised model needs. An effect that is not a contact input (the mass unbalance)
-gives a load on the body that carries it instead, with its phasors for the linear model.
+which is all the linearised model needs. An effect that is not a contact input (the mass unbalance, the
+tangential tread force) gives a load on the body that carries the tread instead, with its phasors for the
+linear model: forces (Fx, Fz) at the body's centre and a moment My about its spin axis, positive as the
+spin, with the sign of the contact law's My (eq. 4.11: a force F along x at the road gives My = -r F).
 
 Subclasses are frozen dataclasses (hashable: they are part of a study's cache key) and register
 themselves with :func:`register`; the catalogue kinds they answer to are class data.
@@ -96,12 +98,16 @@ class Effect:
     # ---- load on the body that carries it -------------------------------------------------------
     loads_body: ClassVar[bool] = False
 
-    def body_load(self, phi, Omega):
-        """(Fx, Fz) [N] in (x forward, z up) on the body carrying the effect; arrays or scalars."""
-        return 0.0 * phi, 0.0 * phi
+    def body_load(self, phi, Omega, r):
+        """(Fx [N], Fz [N], My [N m]) on the body carrying the effect: forces in (x forward, z up) at its
+        centre, moment about its spin axis (positive as the spin); r [m] is the body's centre to the road,
+        the lever arm of a force at the contact. Arrays or scalars."""
+        zero = 0.0 * phi
+        return zero, zero, zero
 
-    def body_load_phasors(self, Omega0: float) -> dict:
-        """{order: (Fx, Fz) complex phasors [N]} of :meth:`body_load` in steady rolling at Omega0."""
+    def body_load_phasors(self, Omega0: float, r0: float) -> dict:
+        """{order: (Fx, Fz, My) complex phasors} of :meth:`body_load` in steady rolling at Omega0 with the
+        body's centre at r0 above the road."""
         return {}
 
     # ---- linearised model ------------------------------------------------------------------------

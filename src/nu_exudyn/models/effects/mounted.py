@@ -29,12 +29,12 @@ class Mounted(Effect, LateralEffect):
     def contact_terms(self) -> dict:
         return {ch: _turned(ts, self.angle_rad) for ch, ts in self.effect.contact_terms().items()}
 
-    def body_load(self, phi, Omega):
-        return self.effect.body_load(phi + self.angle_rad, Omega)
+    def body_load(self, phi, Omega, r):
+        return self.effect.body_load(phi + self.angle_rad, Omega, r)
 
-    def body_load_phasors(self, Omega0: float) -> dict:
+    def body_load_phasors(self, Omega0: float, r0: float) -> dict:
         return {n: tuple(p * cmath.exp(1j * n * self.angle_rad) for p in ps)
-                for n, ps in self.effect.body_load_phasors(Omega0).items()}
+                for n, ps in self.effect.body_load_phasors(Omega0, r0).items()}
 
     def lateral(self, direction: int) -> LateralTerms:
         if not isinstance(self.effect, LateralEffect):

@@ -3,12 +3,15 @@ exerts whatever the speed (a tread-thickness or splice variation that pushes alo
 
 Not a contact input of the law (runout, stiffness and effective radius already say how those change
 the slip): like the mass unbalance it is a load on the body that carries the tread (the rim of the
-single-point tyre, the ring of the rigid ring), in (x forward, z up):
-    (Ft sin(n phi + phase), 0),
-whose order-n phasors (x = Im(X e^{i n phi})) are Fx = Ft e^{i phase}, Fz = 0; diagnose fits
-p = Ft e^{i phase}. Its moment about the spin axis is not modelled: on a fixed axle the spin's inertia
-takes it, which at the orders and speeds of a uniformity machine changes Fx by far less than the
-force itself (a choice, stated here, not a thesis result).
+single-point tyre, the ring of the rigid ring). The force acts at the road, a lever arm r (the body's
+centre to the road) below the spin axis, so on the body it is the force at the centre and a moment about
+the spin axis, with the contact law's sign (eq. 4.11, My = -r Fx):
+    (Fx, Fz, My) = (Ft sin(n phi + phase), 0, -r Ft sin(n phi + phase)),
+whose order-n phasors (x = Im(X e^{i n phi})) are Fx = Ft e^{i phase}, Fz = 0, My = -r0 Ft e^{i phase};
+diagnose fits p = Ft e^{i phase}. The moment matters: it turns the wheel, whose slip against the road
+takes part of the force back (on a free-spinning fixed axle at low order the axle sees only a fraction of
+Ft at low speed, where the spin follows quasi-statically, and nearly all of it where the spin's inertia
+holds it).
 Catalogue kind ``tangential_force_variation``: ``amplitude_N``, ``phase_deg`` (default 0), ``order``.
 """
 from dataclasses import dataclass
@@ -34,11 +37,13 @@ class TangentialForceVariation(Effect):
     def loads_body(self) -> bool:
         return bool(self.ft_N)
 
-    def body_load(self, phi, Omega):
-        return self.ft_N * np.sin(self.order * np.asarray(phi, float) + self.phase_rad), 0.0 * np.asarray(phi, float)
+    def body_load(self, phi, Omega, r):
+        f = self.ft_N * np.sin(self.order * np.asarray(phi, float) + self.phase_rad)
+        return f, 0.0 * f, -r * f
 
-    def body_load_phasors(self, Omega0: float) -> dict:
-        return {self.order: (self.ft_N * cmath.exp(1j * self.phase_rad), 0j)} if self.ft_N else {}
+    def body_load_phasors(self, Omega0: float, r0: float) -> dict:
+        p = self.ft_N * cmath.exp(1j * self.phase_rad)
+        return {self.order: (p, 0j, -r0 * p)} if self.ft_N else {}
 
     @classmethod
     def from_catalogue(cls, entry, tyre) -> "TangentialForceVariation":

@@ -2,7 +2,7 @@
 
 Not a contact input: its centrifugal force acts on the body that carries it (the rim of the single-point
 tyre, the ring of the rigid ring),
-    m e Omega^2 (-sin(phi - alpha), -cos(phi - alpha))    in (x forward, z up),
+    m e Omega^2 (-sin(phi - alpha), -cos(phi - alpha))    in (x forward, z up), through the spin axis (My = 0),
 whose first-order phasors (x = Im(X e^{i phi})) are Fx = -Omega^2 p, Fz = -i Omega^2 p, p = m e e^{-i alpha};
 diagnose fits p. Catalogue kind ``unbalance``: ``unbalance_gm`` (m e in gram metre), ``angle_deg``.
 """
@@ -28,14 +28,16 @@ class MassUnbalance(Effect):
     def loads_body(self) -> bool:
         return bool(self.unbalance_kgm)
 
-    def body_load(self, phi, Omega):
+    def body_load(self, phi, Omega, r):
+        # the centrifugal force acts through the spin axis: no moment about it
         f = self.unbalance_kgm * Omega * Omega
         a = phi - self.phase_rad
-        return -f * np.sin(a), -f * np.cos(a)
+        fx = -f * np.sin(a)
+        return fx, -f * np.cos(a), 0.0 * fx
 
-    def body_load_phasors(self, Omega0: float) -> dict:
+    def body_load_phasors(self, Omega0: float, r0: float) -> dict:
         p = self.unbalance_kgm * cmath.exp(-1j * self.phase_rad)
-        return {1: (-Omega0 ** 2 * p, -1j * Omega0 ** 2 * p)}
+        return {1: (-Omega0 ** 2 * p, -1j * Omega0 ** 2 * p, 0j)}
 
     @classmethod
     def from_catalogue(cls, entry, tyre) -> "MassUnbalance":
