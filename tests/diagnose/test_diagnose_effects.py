@@ -77,6 +77,11 @@ def test_hidden_effect_is_named_fitted_and_gains(tmp_path, cause):
     d = diagnose(ts_truth.write(tmp_path / "ts.csv", clean(tyre), seed=1), "bias_ply", exudyn=False).summary
     assert d["format"] == "time_series" and d["phases"] and d["orders"] == [1, 2, 3, 4]
     assert_found(d, cause, expected)
+    if d["extended"]["body"] == "rigid_ring":
+        # the car twin has single-point tyres: the car's prediction says so
+        car = d["prediction"]["car"]
+        assert car["status"] == "ok" and "single point" in car["body_note"]
+        assert "full car's prediction at customer speed takes the single-point tyre" in d["discrepancy"]
 
 
 def test_effective_radius_variation_under_the_ring_twist(tmp_path):

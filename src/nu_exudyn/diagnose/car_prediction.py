@@ -134,8 +134,8 @@ def predict_car(f, tyre, orders, speeds_kmh, case: str = CASE) -> dict:
            "tyre": getattr(tyre, "name", str(tyre)), "wheel_hz": wheel_hz, "phasors": Y,
            "propagation": "linear: unit response per fitted parameter (the twin is linear in each amplitude)"}
     if f.body == RING:
-        out["body_note"] = ("the car's tyres are single point: the fitted ring frequency is not carried, "
-                            "only the fitted amplitudes")
+        out["body_note"] = ("the car's tyres are single point: the fitted ring frequencies are not carried, "
+                            "only the amplitudes fitted on the ring")
     out.update(bands(Y, sd, q))
     contact = np.abs(Y[..., _STEMS.index("contact_Fz")]).sum(axis=1)
     out["static_Fz_N"] = static

@@ -181,6 +181,12 @@ def _text(s: dict) -> str:
         words.append(f"Nonlinear fixed axle at {c['speed_kmh']:g} km/h: {c['status']}" +
                      (f" (harmonics within {100 * c['max_relative_difference']:.1f} % of the linear model's)."
                       if "max_relative_difference" in c else f" ({c.get('reason', '')})."))
+    car = s["prediction"].get("car", {})
+    if car.get("status") == "ok" and RING in {c for part in s["cause"].split("+") for c in part.split("|")}:
+        # the car twin linearises the single-point tyre only (rigs.full_vehicle_start.twin_applies)
+        words.append("The full car's prediction at customer speed takes the single-point tyre (the car twin has "
+                     "no ring): " + ("it carries the amplitudes fitted on the ring, not the ring's frequencies."
+                                     if s["extended"]["body"] == RING else "it is the chosen single-point model's."))
     words += s["identifiability"]
     lat = s.get("not_explained", {}).get("LFV")
     if lat:
