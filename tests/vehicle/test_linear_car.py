@@ -26,16 +26,17 @@ def tyre():
     return load_tyre(TYRE)
 
 
-def _agree(tyre, speeds):
-    """Twin against the nonlinear car; a nonlinear point that missed its own periodicity tolerance is
-    no reference: if only such points disagree the test is an expected failure that names them."""
+def _agree(tyre, speeds, nu=None, cols=("Fz_amp_N", "Fx_amp_N")):
+    """Twin against the nonlinear car (0.9 mm runout unless ``nu``) on ``cols``; a nonlinear point that
+    missed its own periodicity tolerance is no reference: if only such points disagree the test is an
+    expected failure that names them."""
     from nu_exudyn.rigs.full_vehicle import straight_run
-    nu = named_nonuniformity("runout", tyre)
+    nu = named_nonuniformity("runout", tyre) if nu is None else nu
     twin = car_order_response(tyre, nu, speeds).set_index("speed_kmh")
     bad, unsettled = [], []
     for v in speeds:
         nl = straight_run(tyre, nu, v)
-        for col in ("Fz_amp_N", "Fx_amp_N"):
+        for col in cols:
             dev = abs(twin.loc[v, col] - nl[col]) / nl[col]
             if dev > 0.05:
                 text = (f"{v:g} km/h {col}: twin {twin.loc[v, col]:.2f}, nonlinear {nl[col]:.2f} "
@@ -55,6 +56,17 @@ def test_twin_agrees_with_the_nonlinear_car_runout(tyre):
 def test_twin_agrees_with_the_nonlinear_car_runout_full_grid(tyre):
     """(a): 0.9 mm runout over 10-150 km/h."""
     _agree(tyre, FULL_GRID)
+
+
+@pytest.mark.slow
+def test_twin_agrees_with_the_nonlinear_car_tread_force(tyre):
+    """A 50 N tread force with its moment about the axle (the car's tyre applies it to the spin): the
+    twin, linearised through the same tyre code, against the nonlinear car at 30 and 120 km/h on hub Fx
+    (measured: within 0.1 % and 1.8 %; the hub sees ~5 % and ~69 % of the force). Its hub Fz, < 1 % of
+    the force (0.34 N twin, 0.37 N nonlinear at 120 km/h), is below the periodicity rule's 1 N floor, where
+    the nonlinear car is no reference: not compared."""
+    from nu_exudyn.models.effects.tangential import TangentialForceVariation
+    _agree(tyre, (30.0, 120.0), Nonuniformity.of(TangentialForceVariation(50.0, 0.4)), cols=("Fx_amp_N",))
 
 
 def test_twin_modes_are_the_eigen_analysis(tyre):

@@ -11,7 +11,9 @@ whose order-n phasors (x = Im(X e^{i n phi})) are Fx = Ft e^{i phase}, Fz = 0, M
 diagnose fits p = Ft e^{i phase}. The moment matters: it turns the wheel, whose slip against the road
 takes part of the force back (on a free-spinning fixed axle at low order the axle sees only a fraction of
 Ft at low speed, where the spin follows quasi-statically, and nearly all of it where the spin's inertia
-holds it).
+holds it). In the contact law the force is then a tread deflection Ft / CFx, which relaxes like the slip of
+an effective-radius variation Ft (re / CFkappa + i n / CFx): on a fixed axle the two give the same forces at
+every speed (tests/diagnose/test_diagnose_tangential.py), and diagnose names them together.
 Catalogue kind ``tangential_force_variation``: ``amplitude_N``, ``phase_deg`` (default 0), ``order``.
 """
 from dataclasses import dataclass
