@@ -37,7 +37,7 @@ from scipy.stats import t as student_t
 
 from ..models.effects import RadialRunout, fitted_effects
 from ..models.effects.base import wrap_angle
-from ..models.linear import linearise_fixed_axle, nonuniformity_inputs, order_phasors
+from ..models.linear import contact_inputs, linearise_fixed_axle, order_phasors, with_load_inputs
 from ..models.linear_body import linearise_body_speeds
 from ..models.nonuniformity import Nonuniformity
 from ..models.tyre_body import RigidRing, residual_stiffness
@@ -190,19 +190,23 @@ def body_units(pl: Plant, f_hz: dict | None) -> dict:
     if key not in pl.ring_cache:
         body = RigidRing(ring_tyre(pl.law.tyre, f_hz))
         lins = linearise_body_speeds(body, pl.speeds_kmh * KMH, pl.Iw)
-        # every term's input phasor per speed (the body loads grow with the spin rate; a tread force's
-        # moment with the ring centre's height, which the sidewall's static deflection sets)
+        # every term's input phasor per speed: the contact part once, the body loads at each ring (they grow
+        # with the spin rate, a tread force's moment with the ring centre's height, which the sidewall's
+        # static deflection sets)
+        if "contact_inputs" not in pl.ring_cache:
+            pl.ring_cache["contact_inputs"] = {t: (nu, contact_inputs(nu)) for t in pl.unit
+                                               for nu in (unit_nonuniformity(*t),)}
         r0 = lins[0].r0_m
-        if pl.ring_cache.get("inputs", (None,))[0] != r0:
-            pl.ring_cache["inputs"] = (r0, {t: np.array([nonuniformity_inputs(unit_nonuniformity(*t), om, r0)[t[1]]
-                                                         for om in pl.omega0]) for t in pl.unit})
+        inputs = {t: np.array([with_load_inputs(w, nu, om, r0)[t[1]] for om in pl.omega0]) if nu.loads_body
+                  else np.tile(w[t[1]], (len(pl.omega0), 1))
+                  for t, (nu, w) in pl.ring_cache["contact_inputs"].items()}
         A = np.stack([lin.A for lin in lins])[:, None]                      # (speed, 1, m, m)
         om = np.outer(pl.omega0, pl.orders)[..., None, None]                # (speed, order, 1, 1)
         B = np.stack([lin.B for lin in lins])[:, None]
         X = np.linalg.solve(1j * om * np.eye(A.shape[-1]) - A, np.broadcast_to(B, om.shape[:2] + B.shape[2:]))
         H = np.stack([lin.C for lin in lins])[:, None] @ X + np.stack([lin.D for lin in lins])[:, None]
         pl.ring_cache[key] = {(c, n): np.einsum("sij,sj->si", H[:, pl.orders.index(n)], w)
-                              for (c, n), w in pl.ring_cache["inputs"][1].items()}
+                              for (c, n), w in inputs.items()}
     return pl.ring_cache[key]
 
 

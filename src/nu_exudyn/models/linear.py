@@ -137,7 +137,18 @@ def input_vector(order: int, channels: dict) -> np.ndarray:
 def nonuniformity_inputs(nonuniformity, Omega0: float, r0_m: float) -> dict:
     """{order: input phasor w (N_INPUTS)} of a non-uniformity at spin rate Omega0: its contact channels
     and its body load (Effect.body_load_phasors, the body's centre r0_m above the road)."""
-    out = {n: input_vector(n, chans) for n, chans in nonuniformity.contact_phasors().items()}
+    return with_load_inputs(contact_inputs(nonuniformity), nonuniformity, Omega0, r0_m)
+
+
+def contact_inputs(nonuniformity) -> dict:
+    """{order: w} of the contact channels alone (the part of :func:`nonuniformity_inputs` that depends on
+    neither the spin rate nor the lever arm)."""
+    return {n: input_vector(n, chans) for n, chans in nonuniformity.contact_phasors().items()}
+
+
+def with_load_inputs(contact: dict, nonuniformity, Omega0: float, r0_m: float) -> dict:
+    """:func:`contact_inputs`' {order: w} with the body load's phasors added in its slots (a new dict)."""
+    out = {n: w.copy() for n, w in contact.items()}
     for n, ps in nonuniformity.body_load_phasors(Omega0, r0_m).items():
         out.setdefault(n, np.zeros(N_INPUTS, complex))[list(LOAD_SLOTS)] += ps
     return dict(sorted(out.items()))
