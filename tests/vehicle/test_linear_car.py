@@ -26,16 +26,17 @@ def tyre():
     return load_tyre(TYRE)
 
 
-def _agree(tyre, speeds):
-    """Twin against the nonlinear car; a nonlinear point that missed its own periodicity tolerance is
-    no reference: if only such points disagree the test is an expected failure that names them."""
+def _agree(tyre, speeds, nu=None, cols=("Fz_amp_N", "Fx_amp_N")):
+    """Twin against the nonlinear car (0.9 mm runout unless ``nu``) on ``cols``; a nonlinear point that
+    missed its own periodicity tolerance is no reference: if only such points disagree the test is an
+    expected failure that names them."""
     from nu_exudyn.rigs.full_vehicle import straight_run
-    nu = named_nonuniformity("runout", tyre)
+    nu = named_nonuniformity("runout", tyre) if nu is None else nu
     twin = car_order_response(tyre, nu, speeds).set_index("speed_kmh")
     bad, unsettled = [], []
     for v in speeds:
         nl = straight_run(tyre, nu, v)
-        for col in ("Fz_amp_N", "Fx_amp_N"):
+        for col in cols:
             dev = abs(twin.loc[v, col] - nl[col]) / nl[col]
             if dev > 0.05:
                 text = (f"{v:g} km/h {col}: twin {twin.loc[v, col]:.2f}, nonlinear {nl[col]:.2f} "
@@ -55,6 +56,17 @@ def test_twin_agrees_with_the_nonlinear_car_runout(tyre):
 def test_twin_agrees_with_the_nonlinear_car_runout_full_grid(tyre):
     """(a): 0.9 mm runout over 10-150 km/h."""
     _agree(tyre, FULL_GRID)
+
+
+@pytest.mark.slow
+def test_twin_agrees_with_the_nonlinear_car_tread_force(tyre):
+    """A 50 N tread force with its moment about the axle (the car's tyre applies it to the spin): the
+    twin, linearised through the same tyre code, against the nonlinear car at 30 and 120 km/h on hub Fx
+    (measured: within 0.1 % and 1.8 %; the hub sees ~5 % and ~69 % of the force). Its hub Fz, < 1 % of
+    the force (0.34 N twin, 0.37 N nonlinear at 120 km/h), is below the periodicity rule's 1 N floor, where
+    the nonlinear car is no reference: not compared."""
+    from nu_exudyn.models.effects.tangential import TangentialForceVariation
+    _agree(tyre, (30.0, 120.0), Nonuniformity.of(TangentialForceVariation(50.0, 0.4)), cols=("Fx_amp_N",))
 
 
 def test_twin_modes_are_the_eigen_analysis(tyre):
@@ -150,6 +162,18 @@ def test_twin_low_speed_fx_is_eq_4_28(tyre):
     r = linear_car(tyre, "unloaded").car.tyres["fl"].last["r_m"]
     expected = row["static_Fz_N"] * rc / r
     assert row["Fx_h1_N"] == pytest.approx(expected, rel=0.05)
+
+
+def test_twin_tread_force_turns_the_wheel_at_walking_speed(tyre):
+    """(c): a tread force's moment about the axle (models/effects/tangential, applied by the car's tyre
+    on the wheel's spin) at walking speed: the spin follows it quasi-statically, Iw dOmega/dt ~ 0, so the
+    contact takes the tread force back and the hub sees almost none of it (the fixed axle's limit,
+    Fx / Ft -> 0 like V^2); a force without its moment would reach the hub whole."""
+    from nu_exudyn.models.effects.tangential import TangentialForceVariation
+    ft = 50.0
+    rows = car_order_response(tyre, Nonuniformity.of(TangentialForceVariation(ft, 0.4)), [0.5, 1.0]).set_index("speed_kmh")
+    assert rows.loc[0.5, "Fx_h1_N"] < 1e-3 * ft
+    assert rows.loc[1.0, "Fx_h1_N"] / rows.loc[0.5, "Fx_h1_N"] == pytest.approx(4.0, rel=0.05)
 
 
 def test_twin_is_linear_and_flags_lift_off(tyre):
