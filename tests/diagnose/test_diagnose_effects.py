@@ -54,8 +54,9 @@ def named(d: dict) -> set:
     return {c for part in d["cause"].split("+") for c in part.split("|")} | {r["rival"].split(" ")[0] for r in d["rivals"]}
 
 
-def within(d: dict, key: str, truth: float, rel=0.2) -> bool:
-    value, (lo, hi) = d["extended"]["params"][key], d["extended"]["ci95"][key]
+def within(d: dict, key: str, truth: float, rel=0.2, fitted=None) -> bool:
+    fitted = fitted or d["extended"]
+    value, (lo, hi) = fitted["params"][key], fitted["ci95"][key]
     if key.endswith("_phase_rad"):
         return abs(cmath.phase(cmath.exp(1j * (value - truth)))) < PHASE_TOL_RAD or \
             (isinstance(lo, float) and lo <= truth <= hi)
@@ -64,9 +65,17 @@ def within(d: dict, key: str, truth: float, rel=0.2) -> bool:
 
 def assert_found(d: dict, cause: str, expected: dict):
     assert cause in named(d), d["discrepancy"]
-    if cause in d["cause"].split("+"):
+    steps = [part.split("|") for part in d["cause"].split("+")]
+    if any(alts[0] == cause for alts in steps):          # the chosen fit is the cause's
         for key, value in expected.items():
             assert within(d, key, value), (key, d["extended"]["params"][key], d["extended"]["ci95"][key])
+    elif any(cause in alts for alts in steps):
+        # named as the alternative the data cannot tell from the chosen step ("a|b"): the rival's own fit
+        # carries its parameters, and they must be the truth's
+        rival = next(r for r in d["rivals"] if r["rival"].split(" ")[0] == cause and "rival_params" in r)
+        fitted = {"params": rival["rival_params"], "ci95": rival["rival_ci95"]}
+        for key, value in expected.items():
+            assert within(d, key, value, fitted=fitted), (key, fitted["params"][key], fitted["ci95"][key])
     assert d["gain"]["residual_reduction"] >= 0.5, d["discrepancy"]
     assert d["extended"]["rms_residual_N"] <= 0.5 * d["baseline"]["rms_residual_N"]
 

@@ -20,7 +20,7 @@ from ..models.tyre_body import RigidRing
 from .causes import CHANNELS, RING, RING_BOUNDS_HZ, Observations, fit_nonuniformity, plant, ring_tyre, rms_N
 from .confirm import rig_phasors
 from .predict import predict_fixed_axle
-from .selection import PRACTICAL_FRACTION, identifiability_notes, residual_reduction, select
+from .selection import PRACTICAL_FRACTION, identifiability_notes, json_bound, residual_reduction, select
 
 FAMILY_CHANNEL = {"TFV": "Fx", "RFV": "Fz"}
 #: the nonlinear rig confirms the linear model when every harmonic the file has agrees to this fraction of
@@ -64,7 +64,7 @@ def lateral_report(table) -> list:
 
 def _fit_summary(f, obs) -> dict:
     return {"name": f.name, "body": f.body, "params": f.params(),
-            "ci95": {k: [_json_number(x) for x in v] for k, v in f.intervals().items()},
+            "ci95": {k: [json_bound(x) for x in v] for k, v in f.intervals().items()},
             "rms_residual_N": rms_N(f, obs), "bic": f.bic, "dof": f.dof,
             "terms": [f"{c} H{n}" for c, n in f.terms],
             **({"ring_model": "the rigid ring linearised on the fixed axle (models.linear_body); vertical and "
@@ -73,9 +73,6 @@ def _fit_summary(f, obs) -> dict:
                if f.body == "rigid_ring" else {})}
 
 
-def _json_number(x):
-    """inf (a parameter the data does not bound) as the string "unbounded" (JSON has no inf)."""
-    return x if isinstance(x, str) or math.isfinite(x) else ("unbounded" if x > 0 else "-unbounded")
 
 
 def confirm_nonlinear(f, obs: Observations, params, speed_kmh: float | None = None) -> dict:
@@ -151,7 +148,7 @@ def diagnose_orders(obs: Observations, params, source: str, extra: dict | None =
               "prediction": summary["prediction"].pop("phasors"), "fits": (base, ext)}
     for ch in CHANNELS:
         for key in ("sd_N", "high_N"):
-            summary["prediction"][ch][key] = [[_json_number(x) for x in r] for r in summary["prediction"][ch][key]]
+            summary["prediction"][ch][key] = [[json_bound(x) for x in r] for r in summary["prediction"][ch][key]]
     summary["wall_s"] = round(time.time() - t0, 3)
     return summary, arrays
 

@@ -18,6 +18,8 @@ of such a move ("a|b", :func:`cause_name`) instead of picking one. With no admis
 Costs on the ring: its frequencies are profiled once (the ring move), a term on the ring is screened at
 the current frequencies and the contenders (BIC within the two margins of the best) refitted locally.
 """
+import math
+
 import numpy as np
 
 from .causes import CAUSES, RING, RUNOUT, SINGLE_POINT, Fit, Observations, cause_orders, fit, rms_N
@@ -250,10 +252,33 @@ def _rivals(obs, pl, final: Fit, chosen) -> list:
             # stricter reading: hidden whenever it is below the residual
             hidden = (new.n * (mimic / own) ** 2 <= RIVAL_MARGIN) if (obs.phases and own > 0) else mimic <= own
             if stat or close or hidden:
-                out.append({**entry, "rival_rms_N": rms_N(new, obs), "rival_rms_on_chosen_prediction_N": mimic,
+                # the rival's own parameters in the final model (the chosen step swapped for it): where the
+                # data cannot tell them apart, either reading is the measurement's (a tread force in newtons
+                # beside the effective-radius variation in metres)
+                swapped = _swapped(obs, pl, final, mv, other) or new
+                out.append({**entry, "rival_params": swapped.params(),
+                            "rival_ci95": {k: [json_bound(x) for x in v] for k, v in swapped.intervals().items()},
+                            "rival_rms_N": rms_N(new, obs), "rival_rms_on_chosen_prediction_N": mimic,
                             "why": "BIC within margin" if stat else ("residual as small" if close else
                                                                       "reproduces the chosen model's prediction")})
     return out
+
+
+def json_bound(x):
+    """An interval end for the JSON summary: a word as it is, inf (a parameter the data does not bound)
+    as the string "unbounded" (JSON has no inf)."""
+    return x if isinstance(x, str) or math.isfinite(x) else ("unbounded" if x > 0 else "-unbounded")
+
+
+def _swapped(obs, pl, final: Fit, mv, other) -> "Fit | None":
+    """The final model refitted with term move ``mv`` replaced by ``other`` (None for a ring move, or a
+    move the final model does not hold); the ring's frequencies searched near the final's."""
+    if RING in (mv, other) or mv not in final.terms:
+        return None
+    terms = tuple(other if t == mv else t for t in final.terms)
+    if final.body == RING:
+        return fit(obs, pl, terms, RING, start=final, ring_search="local")
+    return fit(obs, pl, terms, final.body)
 
 
 def residual_reduction(base: Fit, ext: Fit, obs: Observations) -> float:
