@@ -51,6 +51,20 @@ def test_a_continued_run_is_the_uninterrupted_run():
         assert float(abs(got - ref).max()) < 2e-3 * scale, k
 
 
+def test_a_record_of_some_channels_is_those_of_the_whole_record():
+    """``record``: the channels asked for (with at most their group) are recorded, equal to a whole
+    record's, and the groups not asked for are left out (they cost output calls every step)."""
+    nonuni = named_nonuniformity("runout", load_tyre(TYRE), None)
+    whole = RollingCar(tyre=TYRE, nonuniformity=nonuni, preload=_preload("unloaded")).run(80.0, 0.03)
+    asked = ("hub_Fz_N", "fl_phi_rad", "y_m", "rack_ay_rel_mps2")
+    part = RollingCar(tyre=TYRE, nonuniformity=nonuni, preload=_preload("unloaded")).run(80.0, 0.03, record=asked)
+    assert set(asked) <= set(part.channels) < set(whole.channels)
+    for k in part.channels:
+        assert np.array_equal(part[k], whole[k]), k
+    for k in ("rr_Fz_N", "fr_phi_rad", "steering_torque_Nm", "v_wheels_mps", "fl_steer_rad", "delta_sw_rad"):
+        assert k in whole.channels and k not in part.channels, k
+
+
 def _centred_car():
     """The car with its body CoG moved onto the centre line: mirror-symmetric (the data's lateral
     CoG offset, implied by the tabled corner weights, makes the real one pull)."""

@@ -47,6 +47,19 @@ def test_no_force_off_the_road(bias_ply):
     assert dudt < 0   # the tread deflection relaxes
 
 
+def test_radial_force_alone_is_eqs_43_412(bias_ply):
+    """The vertical spring's fast path (Fz alone): runout and stiffness variation by hand, and no force
+    off the road."""
+    rc, cfza, theta = 1.5e-3, 30082.0, 0.5
+    nu = Nonuniformity.first_harmonic_runout(rc) + Nonuniformity.stiffness_variation(cfza, theta)
+    law = ContactLaw(bias_ply, nu)
+    for phi in (0.0, 0.7, 2.9, 5.1):
+        for r in (bias_ply.axle_height_m, bias_ply.axle_height_m - 4e-3):
+            rho = bias_ply.rf0_m + rc * math.sin(phi) - r
+            assert law.radial_force(phi, r) == pytest.approx((bias_ply.CFz_N_per_m + cfza * math.sin(phi + theta)) * rho)
+    assert law.radial_force(0.3, bias_ply.rf0_m + 3e-3) == 0.0
+
+
 def test_sampled_profile_equals_its_harmonics(bias_ply):
     ang = np.linspace(0, 2 * np.pi, 360, endpoint=False)
     rc = 1e-3 * np.sin(ang) + 0.3e-3 * np.sin(3 * ang + 0.4)

@@ -66,6 +66,11 @@ def effective_radius_uniform(c: ContactConstants, rho: float) -> float:
     return c.re0 - c.eta * (rho - c.rho0)
 
 
+def radial_force(cfz: float, rho: float) -> float:
+    """Fz [N] at radial deflection rho (eqs. 4.3, 4.12: no force off the road)."""
+    return cfz * rho if rho > 0.0 else 0.0
+
+
 def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float, dre: float,
                  Omega: float, V: float, r: float, u: float):
     """Forces and state derivative for given runout value rc, slope drc/dphi, radial stiffness cfz and
@@ -77,7 +82,7 @@ def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float, dre: fl
     if rho <= 0.0:
         # off the road: no force, the tread deflection relaxes freely
         return 0.0, 0.0, -abs(V) * u / c.sigma, 0.0
-    Fz = cfz * rho
+    Fz = radial_force(cfz, rho)
     re = effective_radius_uniform(c, rho * c.rho_to_total) + rc + dre
     vsx = V - Omega * re
     dudt = -vsx - abs(V) * u / c.sigma
@@ -161,6 +166,12 @@ class ContactLaw:
     def __call__(self, phi: float, Omega: float, V: float, r: float, u: float):
         rc, drc, cfz, dre = self.inputs(phi)
         return contact_core(self.constants, rc, drc, cfz, dre, Omega, V, r, u)
+
+    def radial_force(self, phi: float, r: float) -> float:
+        """The law's Fz [N] alone at angle phi and loaded radius r (the vertical spring's user function,
+        called in every residual: it skips the slip and the effective radius)."""
+        rc, _, cfz, _ = self.inputs(phi)
+        return radial_force(cfz, self.constants.rf0 + rc - r)
 
     def evaluate(self, phi, Omega, V, r, u) -> dict:
         """Vectorised evaluation; returns arrays Fx_N, Fz_N, dudt_mps, My_Nm."""

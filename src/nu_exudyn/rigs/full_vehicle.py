@@ -295,6 +295,9 @@ class StraightRunRig:
 
     output_units = {stem: unit for stem, unit in CHANNELS.values()}
     state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
+    #: what a run records (RollingCar.run's ``record``; the non-uniform corner's spin angle besides): the
+    #: state channels and what straight_run reads, the rest of the car's record costs time every step
+    recorded_channels = state_channels + ("vx_mps", "y_m")
 
     def __init__(self, tyre, nonuniformity, speed_kmh: float, case: str = "unloaded",
                  step_s: float = None, settle_s: float = None, n_rev: int = N_REV, keep_lane: bool = False,
@@ -380,7 +383,8 @@ class StraightRunRig:
             t0, keeper = self._t_driven, self._steer or lane_keeper(self.car, self.V, 60.0)
             self._steer = keeper
             steer = lambda t, state: keeper(t + t0, state)          # noqa: E731
-        res = self.car.run(self.speed_kmh, t_end, step_s=self.step_s, steer=steer, initial_state=x0)
+        res = self.car.run(self.speed_kmh, t_end, step_s=self.step_s, steer=steer, initial_state=x0,
+                           record=self.recorded_channels + (f"{self.car.nonuniform_corner}_phi_rad",))
         self._t_driven += float(t_end)
         phi = res[f"{self.car.nonuniform_corner}_phi_rad"]
         return Result(channels={**res.channels, "phi": phi}, units={**res.units, "phi": "rad"},

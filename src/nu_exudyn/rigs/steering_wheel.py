@@ -62,6 +62,7 @@ class SteeringWheelRig(StraightRunRig):
 
     output_units = {**StraightRunRig.output_units, **dict(STEERING_CHANNELS.values())}
     state_channels = StraightRunRig.state_channels + tuple(STEERING_CHANNELS)
+    recorded_channels = StraightRunRig.recorded_channels + tuple(STEERING_CHANNELS) + ("delta_sw_rad", "yaw_rate_radps")
 
     def __init__(self, tyre, nonuniformity, speed_kmh: float, steering: str = "free", **kw):
         if steering not in STEERING:

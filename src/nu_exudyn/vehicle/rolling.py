@@ -58,6 +58,7 @@ from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNode
                                   VObjectConnectorCartesianSpringDamper as VCartesian,
                                   VObjectRotationalMass1D as VRotor)
 
+from ..models.contact import contact_core
 from ..models.lateral_contact import LateralLaw
 from ..models.magic_formula import MagicFormulaTyre
 from ..models.tyre_body import TyreBody, WheelCarrier
@@ -210,17 +211,16 @@ class CarTyre:
             r = contact_frame(p if height is None else (p[0], p[1], height), R)[4]
         else:
             r = height / self._cos_camber
-        phi = 0.0 if self._uniform else self.spin_angle(mbs)
-        return self.law(phi, 0.0, 0.0, r, 0.0)[1]
+        return self.law.radial_force(0.0 if self._uniform else self.spin_angle(mbs), r)
 
     def advance(self, mbs, h, spin_torque_Nm=0.0, hub_torque_Nm=0.0) -> dict:
         """Step the slip states from the current (converged) wheel state over h; set the loads.
         ``spin_torque_Nm``: drive + brake torque on the wheel spin about its axle; ``hub_torque_Nm``:
         the part of its reaction that the hub takes (the brake's), about the axle."""
-        p = mbs.GetNodeOutput(self.wheel_node, _POS)
-        v = mbs.GetNodeOutput(self.wheel_node, _VEL)
-        R = mbs.GetNodeOutput(self.wheel_node, _ROT)
-        w = mbs.GetNodeOutput(self.wheel_node, _OMEGA)
+        # plain floats: numpy scalars would carry through every operation below and the Magic Formula,
+        # several times slower, four tyres every step
+        out, node = mbs.GetNodeOutput, self.wheel_node
+        p, v, R, w = (out(node, kind).tolist() for kind in (_POS, _VEL, _ROT, _OMEGA))
         ex, ey, a, d, r, gamma = contact_frame(p, R)
         self._cos_camber = -d[2]
         V = _dot(v, ex)
@@ -229,8 +229,8 @@ class CarTyre:
         contact_law = self.longitudinal == "contact_law"
         q_x, alpha_lag = self.state
         # at u = 0 the law's du/dt is -Vsx (eq. 4.5); the lag equations are linear in their states
-        _, Fz, minus_vsx, _ = self.law(phi, Omega, V, r, 0.0)
-        drc = self.law.inputs(phi)[1] if not self._uniform else 0.0
+        rc, drc, cfz, dre = self.law.inputs(phi)
+        _, Fz, minus_vsx, _ = contact_core(self.law.constants, rc, drc, cfz, dre, Omega, V, r, 0.0)
         arm = (r * d[0], r * d[1], r * d[2])               # wheel centre -> contact point
         wxr = _cross((w[0] + Omega * a[0], w[1] + Omega * a[1], w[2] + Omega * a[2]), arm)
         Vsy = _dot((v[0] + wxr[0], v[1] + wxr[1], v[2] + wxr[2]), ey)
@@ -345,9 +345,9 @@ class CarTyre:
             # applies -f to marker 1, so f = -Fz ez pushes the wheel up
             # and the standstill friction (none above VXLOW) on the wheel likewise
             if self._stick_step is None:
-                return [0.0, 0.0, -self.vertical(mbs_, displacement[2])]
+                return [0.0, 0.0, -self.vertical(mbs_, float(displacement[2]))]
             fx, fy = self.standstill_friction(mbs_, velocity)
-            return [-fx, -fy, -self.vertical(mbs_, displacement[2])]
+            return [-fx, -fy, -self.vertical(mbs_, float(displacement[2]))]
 
         self.spring = mbs.AddObject(ObjectConnectorCartesianSpringDamper(
             markerNumbers=[m_road, m_wheel], stiffness=[0.0, 0.0, self.law.constants.CFz0],

@@ -247,7 +247,7 @@ class RollingCar:
 
     def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, steer=None, chassis_load=None,
             record_every=1, spectral_radius=0.8, progress=None, newton_tolerance=1e-8, anti_lock=None,
-            initial_state: CarState = None) -> Result:
+            initial_state: CarState = None, record=None) -> Result:
         """Drive from ``speed_kmh`` (straight ahead, settled) for ``t_end_s``.
 
         ``drive``: controller with ``step(dt, v_mps) -> torque`` (None: :meth:`default_cruise` at the
@@ -258,6 +258,10 @@ class RollingCar:
         (crosswind), world y and z. ``anti_lock``: a :class:`~nu_exudyn.vehicle.anti_lock.SlipControl`
         that scales each wheel's brake torque (None: no ABS). ``initial_state``: a :class:`CarState`
         (:meth:`get_state`) to continue from instead of the settled standstill car set to the speed.
+        ``record``: the Result channels to record (names as in the Result, e.g. ``hub_Fz_N``, ``fl_phi_rad``;
+        ``time`` and ``drive_torque_Nm`` always), None: all; each group of channels costs Exudyn output
+        calls every step, so a rig that reads a few records those (a tyre's channels refresh its
+        ``last`` Fz and phi only when recorded).
         """
         V = float(speed_kmh) / 3.6
         if not (math.isfinite(V) and V >= 0.0):
@@ -317,54 +321,73 @@ class RollingCar:
             mbs_.SetLoadParameter(self._chassis_torque, "loadVector", [-self._drive_torque * x for x in a])
             return True
 
+        # what the record reads, by group (``record``: only the groups of the channels asked for; each
+        # group costs a few Exudyn output calls a step)
+        wanted = (lambda *names: True) if record is None else \
+            (lambda *names, _r=frozenset(record): any(self._result_name(n) in _r for n in names))
+        want_chassis = wanted(*self._CHASSIS)
+        want_wheels, want_delta = wanted("v_wheels"), wanted("delta_sw")
+        want_steer = wanted(*(f"{c}_steer" for c in CORNERS))
+        want_rack, want_steering = wanted("rack_ay_rel"), wanted(*self._STEERING)
+        want_hub = wanted("hub_Fx", "hub_Fy", "hub_Fz")
+        tyre_rows = [(name, tyre) for name, tyre in self.tyres.items()
+                     if wanted(*(f"{name}_{q}" for q in self._TYRE)) or (want_hub and tyre is fl)]
+
         def post_step(mbs_, t):
             counter[0] += 1
             if counter[0] % record_every:
                 return True
-            p = mbs_.GetNodeOutput(chassis_node, _POS)
-            v = mbs_.GetNodeOutput(chassis_node, _VEL)
-            a = mbs_.GetNodeOutput(chassis_node, _ACC)
-            R = np.asarray(mbs_.GetNodeOutput(chassis_node, _ROT)).reshape(3, 3)
-            w = mbs_.GetNodeOutput(chassis_node, _OMEGA)
-            a_rack_body = mbs_.GetObjectOutputBody(fv.chassis, _ACC, localPosition=rack_local)
-            a_rack = mbs_.GetNodeOutput(rack_node, _ACC)
             rec["time"].append(t)
-            for i, ax in enumerate("xyz"):
-                rec[ax].append(p[i])
-                rec["v" + ax].append(v[i])
-                rec["a" + ax].append(a[i])
-            yaw = math.atan2(R[1, 0], R[0, 0])
-            c, s_ = math.cos(yaw), math.sin(yaw)
-            vb, vyb = c * v[0] + s_ * v[1], -s_ * v[0] + c * v[1]
-            rec["roll"].append(math.atan2(R[2, 1], R[2, 2]))
-            rec["pitch"].append(-math.asin(max(-1.0, min(1.0, R[2, 0]))))
-            rec["yaw"].append(yaw)
-            rec["yaw_rate"].append(w[2])
-            rec["v_body"].append(vb)
-            rec["vy_body"].append(vyb)
-            rec["ay_body"].append(-s_ * a[0] + c * a[1])
-            # ISO 8855 vehicle axes: the CoG acceleration on the body's horizontal x (heading)
-            rec["ax_body"].append(c * a[0] + s_ * a[1])
-            # travel speed: the wheel centres' mean forward speed (the body's pitch adds to the CoG's)
-            rec["v_wheels"].append(sum(c * vw[0] + s_ * vw[1] for vw in
-                                       (mbs_.GetNodeOutput(t_.rim.node, _VEL) for t_ in self.tyres.values())) / 4.0)
-            rec["beta"].append(math.atan2(vyb, vb) if abs(vb) > 0.1 else 0.0)
-            rec["delta_sw"].append(rack.steering_wheel_angle_rad() if hasattr(rack, "steering_wheel_angle_rad") else 0.0)
-            for corner in ("fl", "fr", "rl", "rr"):
-                Rw = mbs_.GetNodeOutput(self.tyres[corner].rim.node, _ROT)
-                rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
-            rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
-            # issue 17: the steering wheel's shake, the driver's torque and the tie rods' force on the rack
-            for k, x in zip(("steering_wheel_acc", "steering_torque", "rack_force"), rack.outputs(self.builder, fv.chassis)):
-                rec[k].append(x)
-            for name, tyre in self.tyres.items():
+            if want_chassis or want_wheels or want_steer:
+                R = np.asarray(mbs_.GetNodeOutput(chassis_node, _ROT)).reshape(3, 3)
+                yaw = math.atan2(R[1, 0], R[0, 0])
+                c, s_ = math.cos(yaw), math.sin(yaw)
+            if want_chassis:
+                p = mbs_.GetNodeOutput(chassis_node, _POS)
+                v = mbs_.GetNodeOutput(chassis_node, _VEL)
+                a = mbs_.GetNodeOutput(chassis_node, _ACC)
+                w = mbs_.GetNodeOutput(chassis_node, _OMEGA)
+                for i, ax in enumerate("xyz"):
+                    rec[ax].append(p[i])
+                    rec["v" + ax].append(v[i])
+                    rec["a" + ax].append(a[i])
+                vb, vyb = c * v[0] + s_ * v[1], -s_ * v[0] + c * v[1]
+                rec["roll"].append(math.atan2(R[2, 1], R[2, 2]))
+                rec["pitch"].append(-math.asin(max(-1.0, min(1.0, R[2, 0]))))
+                rec["yaw"].append(yaw)
+                rec["yaw_rate"].append(w[2])
+                rec["v_body"].append(vb)
+                rec["vy_body"].append(vyb)
+                rec["ay_body"].append(-s_ * a[0] + c * a[1])
+                # ISO 8855 vehicle axes: the CoG acceleration on the body's horizontal x (heading)
+                rec["ax_body"].append(c * a[0] + s_ * a[1])
+                rec["beta"].append(math.atan2(vyb, vb) if abs(vb) > 0.1 else 0.0)
+            if want_wheels:
+                # travel speed: the wheel centres' mean forward speed (the body's pitch adds to the CoG's)
+                rec["v_wheels"].append(sum(c * vw[0] + s_ * vw[1] for vw in
+                                           (mbs_.GetNodeOutput(t_.rim.node, _VEL) for t_ in self.tyres.values())) / 4.0)
+            if want_delta:
+                rec["delta_sw"].append(rack.steering_wheel_angle_rad() if hasattr(rack, "steering_wheel_angle_rad") else 0.0)
+            if want_steer:
+                for corner in ("fl", "fr", "rl", "rr"):
+                    Rw = mbs_.GetNodeOutput(self.tyres[corner].rim.node, _ROT)
+                    rec[f"{corner}_steer"].append(math.atan2(Rw[3], Rw[0]) - yaw)
+            if want_rack:
+                a_rack_body = mbs_.GetObjectOutputBody(fv.chassis, _ACC, localPosition=rack_local)
+                a_rack = mbs_.GetNodeOutput(rack_node, _ACC)
+                rec["rack_ay_rel"].append(a_rack[1] - a_rack_body[1])
+            if want_steering:
+                # issue 17: the steering wheel's shake, the driver's torque and the tie rods' force on the rack
+                for k, x in zip(self._STEERING, rack.outputs(self.builder, fv.chassis)):
+                    rec[k].append(x)
+            for name, tyre in tyre_rows:
                 o = tyre.last      # the horizontal forces of the step just taken
                 o["Fz_N"] = tyre.vertical(mbs_)
                 o["phi_rad"] = tyre.spin_angle(mbs_)
                 for q, k in (("Fx", "Fx_N"), ("Fy", "Fy_N"), ("Fz", "Fz_N"), ("Omega", "Omega_radps"),
                              ("kappa", "kappa_lag"), ("alpha", "alpha_lag_rad"), ("phi", "phi_rad")):
                     rec[f"{name}_{q}"].append(o[k])
-                if tyre is fl:
+                if want_hub and tyre is fl:
                     # the hub holds the corner's bodies below it (wheel, and the tyre body's) against the
                     # tyre's forces, their weight and their inertia
                     F_hub = np.array(o["force"]) + np.array([0.0, 0.0, o["Fz_N"]])
@@ -409,18 +432,31 @@ class RollingCar:
               "steering_wheel_acc": "steering_wheel_acc_radps2", "steering_torque": "steering_torque_Nm",
               "rack_force": "rack_force_N"}
 
+    #: record keys of the chassis group, of the steering outputs and of each tyre (``{corner}_{q}``)
+    _CHASSIS = ("x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az", "roll", "pitch", "yaw", "yaw_rate", "v_body",
+                "vy_body", "ay_body", "ax_body", "beta")
+    _STEERING = ("steering_wheel_acc", "steering_torque", "rack_force")
+    _TYRE = ("Fx", "Fy", "Fz", "Omega", "kappa", "alpha", "phi")
+
+    @classmethod
+    def _result_name(cls, k) -> str:
+        """The Result channel of record key ``k``."""
+        if k in cls._NAMES:
+            return cls._NAMES[k]
+        if k.endswith(("_Fx", "_Fy", "_Fz")):
+            return k + "_N"
+        if k.endswith("_Omega"):
+            return k + "_radps"
+        if k.endswith(("_alpha", "_phi")):
+            return k + "_rad"
+        return k
+
     def _result(self, rec, wall, t_end_s, h, speed_kmh) -> Result:
         out, units = {}, {}
         for k, v in rec.items():
             if not len(v):
                 continue
-            key = self._NAMES.get(k, k)
-            if k.endswith(("_Fx", "_Fy", "_Fz")):
-                key = k + "_N"
-            elif k.endswith("_Omega"):
-                key = k + "_radps"
-            elif k.endswith(("_alpha", "_phi")):
-                key = k + "_rad"
+            key = self._result_name(k)
             out[key] = np.asarray(v, float)
             units[key] = "s" if k == "time" else "-" if k.endswith("_kappa") else key.rsplit("_", 1)[-1]
         return Result(channels=out, units=units,

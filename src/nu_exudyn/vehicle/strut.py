@@ -9,10 +9,12 @@ solves use system-wide numerical differentiation (see ``vehicle.solver.static_se
 A strut is measured along a line through two points that stay on its axis (McPherson: the top mount and
 the hub's strut point), so the length change is the strut travel whatever the chassis does.
 """
+import math
+
 import exudyn as exu
-import numpy as np
 
 LEFT, RIGHT = 1, -1
+_POS = exu.OutputVariableType.Position
 
 
 class StrutPair:
@@ -37,18 +39,22 @@ class StrutPair:
     def extension_m(self, side) -> float:
         """Current strut extension L - L0 [m] (negative = compressed, bump)."""
         # from the marker positions: the connector's own output would call its user function (and so
-        # this one again)
+        # this one again); it runs in every residual of the other strut, so plain floats, not numpy
         m0, m1 = self._markers[side]
-        pos = exu.OutputVariableType.Position
-        d = np.array(self.mbs.GetMarkerOutput(m1, pos)) - np.array(self.mbs.GetMarkerOutput(m0, pos))
-        return float(np.linalg.norm(d)) - self.length0_m[side]
+        out = self.mbs.GetMarkerOutput
+        return math.dist(out(m0, _POS).tolist(), out(m1, _POS).tolist()) - self.length0_m[side]
 
     def _tension(self, side):
+        # a user function of every residual: the constants bound once (the preload is looked up per call:
+        # the calibration sets it after the struts exist)
+        k, half_arb, damper, other = self.k, 0.5 * self.k_arb, self.damper, -side
+        connector, extension = self.connector, self.extension_m
+
         def tension(dL, dL_t):
-            f = self.k * dL - self.preload_N[side]
-            if self.damper is not None:
-                f += self.damper.force(dL_t)
-            if self.k_arb and -side in self.connector:
-                f += 0.5 * self.k_arb * (dL - self.extension_m(-side))
+            f = k * dL - self.preload_N[side]
+            if damper is not None:
+                f += damper.force(dL_t)
+            if half_arb and other in connector:
+                f += half_arb * (dL - extension(other))
             return f
         return tension
