@@ -73,6 +73,19 @@ def _centred_car():
     return replace(car, unloaded=replace(m, body_cog_m=(m.body_cog_m[0], 0.0, m.body_cog_m[2])))
 
 
+def test_cars_of_the_same_sets_share_their_standing_car_a_changed_set_does_not():
+    """The standing car (static equilibrium on point springs) is built once per process for the same
+    vehicle, case and tyre set whatever the non-uniformity; a vehicle changed with dataclasses.replace
+    (same content_hash) gets its own, with its own corner loads."""
+    pre = _preload("unloaded")
+    a = RollingCar(tyre=TYRE, preload=pre)
+    b = RollingCar(tyre=TYRE, preload=pre, nonuniformity=named_nonuniformity("runout", load_tyre(TYRE), None))
+    c = RollingCar(vehicle=_centred_car(), tyre=TYRE, preload=pre)
+    assert a._standing is b._standing and a.settled == b.settled
+    assert c._standing is not a._standing
+    assert c.settled["fl_load_N"] - c.settled["fr_load_N"] != pytest.approx(a.settled["fl_load_N"] - a.settled["fr_load_N"])
+
+
 def test_free_rolling_car_keeps_weight_speed_and_line():
     """No drive, no brake, no drag or rolling resistance in the model: the symmetric car rolls on at its
     speed (momentum), the tyres carry its weight, and it stays on its line."""

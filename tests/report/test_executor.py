@@ -69,6 +69,19 @@ def test_processes_equal_serial():
         {"status": "ok", "error": "", "y": x * x} for x in args]
 
 
+def _blas_threads(x):
+    import numpy  # noqa: F401 - the BLAS the point would use
+    from threadpoolctl import threadpool_info
+    return {"threads": sorted({i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"})}
+
+
+def test_a_worker_runs_its_blas_on_one_thread():
+    """The points of a study share the cores between ``jobs`` processes: each worker's BLAS is single-
+    threaded (threaded, small dense solves spun on busy cores)."""
+    rows = map_points(_blas_threads, [0, 1], 2)
+    assert [r["threads"] for r in rows] == [[1], [1]]
+
+
 def _pid(x):
     time.sleep(60 if x == 2 else 0.3)
     return {"pid": os.getpid()}

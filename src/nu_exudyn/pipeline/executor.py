@@ -149,7 +149,18 @@ def _die_with_parent(parent_pid: int):
         os._exit(1)
 
 
+def _single_threaded_blas():
+    """A worker is one of ``jobs`` processes that share the cores: its BLAS (numpy's and scipy's OpenBLAS)
+    runs one thread. Threaded, the small dense algebra of a point spun on busy cores (the full car's
+    shooting step: a 50 x 50 SVD took 0.13 s wall on two busy cores, 1 ms on one thread; a chapter-5 point
+    at 80 km/h 0.8 s of CPU against 0.6 s). The limit is set at run time: the forked worker inherits a
+    BLAS that the parent loaded, so the environment variables would come too late."""
+    from threadpoolctl import threadpool_limits
+    threadpool_limits(limits=1)
+
+
 def _worker_loop(fn, conn, parent_pid):
+    _single_threaded_blas()
     signal.signal(signal.SIGINT, signal.SIG_IGN)      # Ctrl-C reaches the whole group: the parent decides
     signal.signal(signal.SIGTERM, signal.SIG_DFL)     # the parent's handler raises; here it must just end
     signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})   # a fork inside uninterrupted() blocks it

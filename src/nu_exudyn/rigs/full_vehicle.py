@@ -82,6 +82,10 @@ SOLVE_EVERY = 5             # revolutions that miss the tolerance before an extr
 MAX_REVOLUTIONS = 40
 MAX_EXTENSIONS = 1          # method="settle": one continuation, twice as long
 MAX_STEP_S = 1e-3
+NEWTON_TOLERANCE = 1e-5     # the car's runs: Newton's residual reduction in a step (Exudyn's relative tolerance;
+                            # RollingCar's default 1e-8): ~2 iterations a step instead of 3.5 with the modified
+                            # Newton's kept Jacobian, the hub Fz/Fx amplitudes moved by < 1e-4 relative at 10, 80
+                            # and 150 km/h (bench/bench_full_vehicle_step.py), far below the step's own error
 SPIN_TOL = 0.25             # the equilibrium's front-left spin rate within this of V / re0, else no rolling
 STEPS_PER_ORDER = 25        # steps in the period of the highest significant order
 STEPS_PER_MODE = 20         # steps in the period of the highest mode of interest
@@ -201,18 +205,20 @@ def _settle_and_polish(car, speed_kmh: float, settle_s: float):
     settling left 0.9 N peak-to-peak of hub Fx a revolution, which alone spent 1 % of a 0.9 mm runout's
     21 N for three revolutions of every point; 0.5 s and three rounds leave 0.015 N (5 km/h: 0.016 N of
     Fx, 0.023 N of Fz; two rounds left 0.25 N of Fz there)."""
-    res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+    res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S, newton_tolerance=NEWTON_TOLERANCE)
     sim, wall = float(settle_s), float(res.meta["wall_s"])
     state, smap = car.get_state(), CarStateMap(car)
     for _ in range(POLISH_ROUNDS):
         zs = [smap.vector(state)]
         for _ in range(POLISH_CHUNKS):
-            res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)
+            res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state,
+                          newton_tolerance=NEWTON_TOLERANCE)
             state = car.get_state()
             zs.append(smap.vector(state))
             sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
         state = smap.with_vector(state, rre(zs))
-    res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state)   # its spin rate, settled
+    res = car.run(speed_kmh, POLISH_CHUNK_S, step_s=MAX_STEP_S, initial_state=state,   # its spin rate, settled
+                  newton_tolerance=NEWTON_TOLERANCE)
     sim, wall = sim + POLISH_CHUNK_S, wall + float(res.meta["wall_s"])
     return car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]), sim, wall
 
@@ -384,6 +390,7 @@ class StraightRunRig:
             self._steer = keeper
             steer = lambda t, state: keeper(t + t0, state)          # noqa: E731
         res = self.car.run(self.speed_kmh, t_end, step_s=self.step_s, steer=steer, initial_state=x0,
+                           newton_tolerance=NEWTON_TOLERANCE,
                            record=self.recorded_channels + (f"{self.car.nonuniform_corner}_phi_rad",))
         self._t_driven += float(t_end)
         phi = res[f"{self.car.nonuniform_corner}_phi_rad"]

@@ -54,6 +54,33 @@ class CarState:
     drive: object = None
 
 
+_STANDING = {}
+
+
+def _standing_car(vehicle, case, tyre, params, preload, corner_params):
+    """(the car standing on point-spring tyres at its static equilibrium, its settled corner loads and
+    ride heights) for the vehicle, load case, tyre set, strut preloads and corner free radii, built once
+    per process: it does not depend on the non-uniformity or the tyre bodies, so every point of a study
+    shares it (its static solve was ~0.4 s of each chapter-5 point). Read only after it is settled."""
+    # the parameter sets themselves (frozen, hashable): a set changed with dataclasses.replace keeps its
+    # content_hash, but not its equality
+    key = (vehicle, case, params,
+           None if preload is None else tuple(sorted(preload.items())),
+           tuple(corner_params[n].rf0_m for n in CORNERS))
+    if key not in _STANDING:
+        standing = FullVehicle(vehicle, case=case, tyre=tyre, preload=preload, tyre_free_radius_m=params.rf0_m)
+        for n, spring in standing.tyres.items():
+            # the standing car on each tyre's own free radius, so that it settles where the rolling one would
+            dr = corner_params[n].rf0_m - params.rf0_m
+            if dr:
+                offset = list(standing.mbs.GetObjectParameter(spring, "offset"))
+                standing.mbs.SetObjectParameter(spring, "offset", [offset[0], offset[1], offset[2] + dr])
+        if len(_STANDING) >= 8:
+            _STANDING.pop(next(iter(_STANDING)))
+        _STANDING[key] = (standing, standing.static_equilibrium())
+    return _STANDING[key]
+
+
 class RollingCar:
     """The BMW e39 on four rolling tyres.
 
@@ -97,14 +124,8 @@ class RollingCar:
         bodies = {n: tyre_body(tyre_models.get(n, "single_point"), self.corner_params[n],
                                corner_tyres[n].mounted_nonuniformity if n in corner_tyres else None)
                   for n in CORNERS}
-        standing = FullVehicle(car, case=case, tyre=tyre, preload=preload, tyre_free_radius_m=self.tyre.rf0_m)
-        for n, spring in standing.tyres.items():
-            # the standing car on each tyre's own free radius, so that it settles where the rolling one would
-            dr = self.corner_params[n].rf0_m - self.tyre.rf0_m
-            if dr:
-                offset = list(standing.mbs.GetObjectParameter(spring, "offset"))
-                standing.mbs.SetObjectParameter(spring, "offset", [offset[0], offset[1], offset[2] + dr])
-        self.settled = standing.static_equilibrium()
+        standing, settled = _standing_car(car, case, tyre, self.tyre, preload, self.corner_params)
+        self.settled = dict(settled)
         self._standing = standing
         self.fv = FullVehicle(car, case=case, tyre=tyre, preload=standing.preload_N, point_tyres=False)
         mbs, b = self.fv.mbs, self.fv.builder
