@@ -303,6 +303,7 @@ class StraightRunRig:
     state_channels = tuple(CHANNELS) + ("fl_Fz_N",)
     #: what a run records (RollingCar.run's ``record``; the non-uniform corner's spin angle besides): the
     #: state channels and what straight_run reads, the rest of the car's record costs time every step
+    #: (None: everything)
     recorded_channels = state_channels + ("vx_mps", "y_m")
 
     def __init__(self, tyre, nonuniformity, speed_kmh: float, case: str = "unloaded",
@@ -391,7 +392,8 @@ class StraightRunRig:
             steer = lambda t, state: keeper(t + t0, state)          # noqa: E731
         res = self.car.run(self.speed_kmh, t_end, step_s=self.step_s, steer=steer, initial_state=x0,
                            newton_tolerance=NEWTON_TOLERANCE,
-                           record=self.recorded_channels + (f"{self.car.nonuniform_corner}_phi_rad",))
+                           record=None if self.recorded_channels is None
+                           else self.recorded_channels + (f"{self.car.nonuniform_corner}_phi_rad",))
         self._t_driven += float(t_end)
         phi = res[f"{self.car.nonuniform_corner}_phi_rad"]
         return Result(channels={**res.channels, "phi": phi}, units={**res.units, "phi": "rad"},

@@ -35,8 +35,7 @@ import math
 
 import exudyn as exu
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.linalg import lsqr
+from threadpoolctl import threadpool_limits
 
 from ..vehicle.linear_car import effect_inputs
 from ..vehicle.solver import static_settings
@@ -45,6 +44,7 @@ _CUR = exu.ConfigurationType.Current
 _EPS_Q = 1e-7            # [m, rad]: central differences of the constraint equations
 UNIT_MULTIPLIER = 0.05   # singular values of I - Phi below this are not inverted (see shooting_step)
 NEWTON_STEPS = 3         # Gauss-Newton steps of the projection (quadratic: ~1e-6 -> 1e-11 -> 1e-15)
+RANK_RTOL = 1e-10        # singular values of the constraint Jacobian below this share of the largest: redundant
 
 
 @lru_cache(maxsize=4)
@@ -167,16 +167,23 @@ def onto_constraints(mbs, state):
         e = np.zeros(n)
         e[j] = _EPS_Q
         C[:, j] = (g(q + e) - g(q - e)) / (2 * _EPS_Q)
-    # least-norm steps by LSQR on the sparse Jacobian: a dense LAPACK least-squares call (SVD) took
-    # 0.6 s when BLAS threads shared two busy cores (load 5), against 3 ms on one quiet core
-    Cs = csr_matrix(np.where(np.abs(C) > 1e-12 * np.abs(C).max(), C, 0.0))
+    C = np.where(np.abs(C) > 1e-12 * np.abs(C).max(), C, 0.0)     # the differences' round-off left out
+    # least-norm steps through C's pseudo-inverse, one SVD for the Gauss-Newton steps and the velocities:
+    # C has redundant rows (the joints' equations overlap; on the car rank 137 of 165, the singular values
+    # fall from 0.09 to 1e-15), so no normal equations. On one BLAS thread: threaded, LAPACK spun on two
+    # busy cores (this 165 x 158 SVD took 2 s at load 7, 12 ms on one thread); LSQR, the earlier way
+    # round that, took 16 ms a solve, four a projection
+    with threadpool_limits(limits=1):
+        U, sv, Vt = np.linalg.svd(C, full_matrices=False)
+        keep = sv > RANK_RTOL * sv[0]
+        Uk, Vk, sk = U[:, keep], Vt[keep].T, sv[keep]
 
-    def least_norm(b):
-        return lsqr(Cs, b, atol=1e-15, btol=1e-15, iter_lim=10 * n)[0]
-    for _ in range(NEWTON_STEPS):
-        q = q - least_norm(g(q))
-    v = np.array(state.system[1], float)
-    v = v - least_norm(C @ v)
+        def least_norm(b):
+            return Vk @ ((Uk.T @ b) / sk)
+        for _ in range(NEWTON_STEPS):
+            q = q - least_norm(g(q))
+        v = np.array(state.system[1], float)
+        v = v - least_norm(C @ v)
     return replace(state, system=(q, v) + tuple(state.system[2:]))
 
 
@@ -202,11 +209,12 @@ def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout):
     dq[spin] = 0.0                          # cyclic: the map does not depend on them
     ds = np.concatenate([np.subtract(after.tyres[n], before.tyres[n]) for n in after.tyres])
     d = np.concatenate([N @ dq, N @ (v1 - v0), ds])
-    Phi = monodromy(twin, T)
-    I = np.eye(Phi.shape[0])
-    # multipliers within UNIT_MULTIPLIER of 1 (the cyclic coordinates, and the twin's slow lateral drift
-    # mode, 1.002 at 10 km/h) are left out: no correction along them
-    U, sv, Vt = np.linalg.svd(I - Phi)
+    with threadpool_limits(limits=1):       # a 50 x 50 SVD: threaded, it spun on busy cores (see onto_constraints)
+        Phi = monodromy(twin, T)
+        I = np.eye(Phi.shape[0])
+        # multipliers within UNIT_MULTIPLIER of 1 (the cyclic coordinates, and the twin's slow lateral drift
+        # mode, 1.002 at 10 km/h) are left out: no correction along them
+        U, sv, Vt = np.linalg.svd(I - Phi)
     keep = sv > UNIT_MULTIPLIER
     delta = Phi @ (Vt[keep].T @ ((U[:, keep].T @ d) / sv[keep]))
     r = N.shape[0]
