@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from nu_exudyn.errors import InputError
-from nu_exudyn.params.vehicle import load_vehicle, FRONT_HARDPOINTS, REAR_HARDPOINTS
+from nu_exudyn.params.vehicle import load_vehicle, vehicle_file, FRONT_HARDPOINTS, REAR_HARDPOINTS
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -100,6 +100,13 @@ def test_bad_vehicle_files_name_the_key(tmp_path, text, key, what):
 def test_unknown_vehicle_name():
     with pytest.raises(InputError, match="unknown vehicle set"):
         load_vehicle("no_such_car")
+    with pytest.raises(InputError, match="unknown vehicle set"):
+        vehicle_file("no_such_car")
+
+
+def test_the_vehicle_file_unread_is_the_loaded_sets_file():
+    assert str(vehicle_file()) == load_vehicle().source_file
+    assert vehicle_file("bmw_e39") == vehicle_file(vehicle_file())
 
 
 def test_tuned_values_are_marked_and_only_applied_when_asked():

@@ -291,16 +291,22 @@ def vehicle_names() -> list[str]:
     return sorted(p.stem for p in vehicle_dir().glob("*.toml"))
 
 
-def load_vehicle(name_or_path="bmw_e39", tuned=True) -> VehicleParams:
-    """Load a vehicle set by name (``vehicle/NAME.toml``) or by path.
-
-    ``tuned``: apply the ``[front.tuned]`` values (marked as tuned in the file) over the tabled ones."""
+def vehicle_file(name_or_path="bmw_e39") -> Path:
+    """The file of a vehicle set by name (``vehicle/NAME.toml``) or by path, unread (cache keys name it)."""
     p = Path(name_or_path)
     if not (p.suffix == ".toml" or p.exists()):
         p = vehicle_dir() / f"{name_or_path}.toml"
         if not p.exists():
             raise InputError("vehicle", name_or_path,
                              f"unknown vehicle set; known: {', '.join(vehicle_names())}")
+    return p
+
+
+def load_vehicle(name_or_path="bmw_e39", tuned=True) -> VehicleParams:
+    """Load a vehicle set by name (``vehicle/NAME.toml``) or by path.
+
+    ``tuned``: apply the ``[front.tuned]`` values (marked as tuned in the file) over the tabled ones."""
+    p = vehicle_file(name_or_path)
     raw = read_toml(p)
     _check_keys(p, "", raw, _TOP)
     out = {}

@@ -161,11 +161,12 @@ def equilibrium_parts(speed_kmh: float, case: str, tyre, tyre_model: str, settle
     car reads, the speed, the step, the settling and the code."""
     from ..models.magic_formula import MagicFormulaTyre
     from ..params.tyre import load_tyre
-    from ..params.vehicle import load_vehicle
+    from ..params.vehicle import vehicle_file
     from ..paths import vehicle_dir
     from . import equilibrium_store as store
+    # the car's default vehicle file, named (parsing it took 10 ms of each point, twice)
     return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, MAX_STEP_S,
-                           load_vehicle().source_file, vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
+                           vehicle_file(), vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
                            sorted((vehicle_dir() / "dampers").glob("*.csv")))
 
 
