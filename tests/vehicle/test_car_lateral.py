@@ -256,7 +256,7 @@ def _twin_runout_fy(mf_file=None, vehicle=None):
     lc = LinearCar(tyre=TYRE, vehicle=vehicle or _centred_car(),
                    preload=_preload("unloaded") if vehicle is None else None, mf_file=mf_file)
     twin = lc.at_speed(80.0)
-    (k, w), = effect_inputs(nu, twin.Omega0_radps).items()
+    (k, w), = effect_inputs(nu, twin.Omega0_radps, twin.r0_m).items()
     omega = k * twin.Omega0_radps
     y = twin.response(omega, w)
     eta, s = twin.state_response(omega, w)
