@@ -169,3 +169,11 @@ def test_linear_start_is_already_periodic(tyre):
         first[linear] = np.ptp(r.output_channels({k: np.asarray(res[k]) for k in r.state_channels})["Fz"])
     assert first[True] == pytest.approx(steady["Fz_pp_N"], rel=0.02)
     assert abs(first[False] / steady["Fz_pp_N"] - 1) > 0.05
+
+
+def test_solved_point_at_walking_speed(tyre):
+    """1 km/h (a 7 s revolution): whole stroboscopic runs end within float rounding of their period,
+    and that is a whole revolution (it failed as 'covers 2.00 revolutions, need 2')."""
+    from nu_exudyn.models.catalogue import named_nonuniformity
+    out = steady_state(QuarterCarRig(tyre, named_nonuniformity("runout", tyre, None), 1.0 * KMH, "single_point"))
+    assert out["converged"] and out["Fz_pp_N"] > 0

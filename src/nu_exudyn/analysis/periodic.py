@@ -16,7 +16,9 @@ def revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int = 2, n_per_rev: int =
     phi = np.asarray(phi, float)
     end = phi[-1] if end is None else float(end)
     start = end - 2 * math.pi * n_rev
-    if phi[0] > start + 1e-12 or end > phi[-1] + 1e-12:
+    # 1e-9 rad: a record of whole runs ends within float rounding of its nominal time (the quarter car's
+    # 7 s revolution at 1 km/h: 1e-12 s short, 2e-12 rad), which must not count as a missing revolution
+    if phi[0] > start + 1e-9 or end > phi[-1] + 1e-9:
         raise ValueError(f"record covers {(phi[-1] - phi[0]) / (2 * math.pi):.2f} revolutions, "
                          f"need {n_rev} ending at {end:.3f} rad")
     grid = start + np.arange(n_rev * n_per_rev) * (2 * math.pi / n_per_rev)
