@@ -141,3 +141,35 @@ def test_interrupted_study_stops_every_worker(tmp_path, how):
     assert not left, f"processes left behind: {left}"
     assert not out.exists() or not list(out.iterdir()), "a study folder or a temporary one was left"
     assert not list(cache.glob("*/*")), "a cache entry was written"
+
+
+def _noisy_point(x):
+    """What a diverging Exudyn point does: the solver's banner through exudyn.Print (sys.stdout), a numpy
+    overflow warning, then the error; x == 0 is an ok point that prints the same."""
+    import exudyn as exu
+    import numpy as np
+    exu.Print("\n******************************\nDYNAMIC SOLVER FAILED:\n  use showHints=True to show helpful "
+              "information\n******************************\n")
+    np.array([1e200]).dot(np.array([1e200]))
+    print("a stray print")
+    if x:
+        raise RuntimeError("rolling car: time integration failed at t = 11.373 s")
+    return {"y": 1}
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_failed_point_is_quiet_and_its_output_goes_into_its_error(jobs, capfd):
+    """Issue 15: Exudyn's banner and numpy's warning of a failed point never reach the terminal (neither
+    stream, in this process or a worker); the failed row's error carries the exception and what was said."""
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")       # as a user's run shows warnings (the tests make them errors)
+        rows = map_points(_noisy_point, [0, 1], jobs)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+    assert rows[0] == {"status": "ok", "error": "", "y": 1}
+    error = rows[1]["error"]
+    assert rows[1]["status"] == "failed" and error.startswith("RuntimeError: rolling car: time integration failed")
+    for said in ("DYNAMIC SOLVER FAILED", "RuntimeWarning: overflow encountered in dot", "a stray print"):
+        assert said in error
+    assert "*" not in error

@@ -13,6 +13,7 @@ decides) and, on Linux, dies with its parent even if the parent is killed outrig
 this process (tests count and patch in-process) with the same limit through SIGALRM, which lands as
 soon as the point runs Python again (every solver step with a Python user function).
 """
+import io
 import multiprocessing as mp
 from multiprocessing.connection import wait
 import os
@@ -20,6 +21,7 @@ import signal
 import sys
 import threading
 import time
+import warnings
 
 from ..errors import InputError
 from .signals import uninterrupted
@@ -53,12 +55,61 @@ def _failed(rows) -> int:
     return sum(1 for r in rows if r is not None and r["status"] == "failed")
 
 
+ERROR_CHARS = 300       # of an exception's message in a point's error (a sentence and its numbers)
+SAID_CHARS = 160        # of what a failed point printed or warned (the solver's banner, a numpy warning)
+
+
+class _Quiet:
+    """What a point prints (Exudyn's solver banner goes through ``sys.stdout``) and the warnings it would
+    show (numpy's overflow as a solver diverges) are kept from the user's terminal: a point speaks through
+    its row. Collected text is said in a failed point's ``error``; an ok point's is dropped. Warnings
+    made errors by a filter (the tests' ``filterwarnings = error``) still raise: only their display is
+    taken. Main thread only (a dask worker runs points in threads, where swapping ``sys.stdout`` would
+    race; its output is the cluster's log anyway); the progress lines hold their own streams."""
+
+    def __init__(self):
+        self.active = threading.current_thread() is threading.main_thread()
+        self.buffer = io.StringIO()
+        self.shown = []
+
+    def __enter__(self):
+        if self.active:
+            self._streams = sys.stdout, sys.stderr
+            self._warnings = warnings.catch_warnings()
+            self._warnings.__enter__()
+            warnings.showwarning = self._show
+            sys.stdout = sys.stderr = self.buffer
+        return self
+
+    def _show(self, message, category, filename, lineno, file=None, line=None):
+        self.shown.append(f"{category.__name__}: {message}")
+
+    def __exit__(self, *exc):
+        if self.active:
+            sys.stdout, sys.stderr = self._streams
+            self._warnings.__exit__(*exc)
+        return False
+
+    def said(self) -> str:
+        """The printed text and shown warnings in one line: decoration (rules of ``*``) and repeats out."""
+        parts = []
+        for piece in self.buffer.getvalue().splitlines() + self.shown:
+            piece = " ".join(piece.replace("*", " ").split())
+            if piece and piece not in parts:
+                parts.append(piece)
+        return "; ".join(parts)
+
+
 def _guarded(fn, arg):
-    try:
-        return {"status": "ok", "error": "", **fn(arg)}
-    except Exception as exc:  # noqa: BLE001 - one point's failure must not kill the study
-        msg = f"{type(exc).__name__}: {exc}".replace("\n", " ")
-        return {"status": "failed", "error": msg[:300]}
+    with _Quiet() as quiet:
+        try:
+            row = {"status": "ok", "error": "", **fn(arg)}
+        except Exception as exc:  # noqa: BLE001 - one point's failure must not kill the study
+            row = {"status": "failed", "error": f"{type(exc).__name__}: {exc}".replace("\n", " ")[:ERROR_CHARS]}
+    said = quiet.said() if row["status"] != "ok" else ""
+    if said:
+        row["error"] = f"{row['error']} (printed: {said[:SAID_CHARS]})"
+    return row
 
 
 def default_jobs() -> int:

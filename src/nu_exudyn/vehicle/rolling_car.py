@@ -35,6 +35,17 @@ _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.Ang
 _COORD = exu.OutputVariableType.Coordinates
 
 
+class RunFailed(RuntimeError):
+    """The time integration of :meth:`RollingCar.run` gave up at ``time_s``; ``partial`` is the Result
+    recorded up to there (None if nothing was recorded), so a caller can say what the car was doing
+    when it failed (a handling limit reached, or a numerical failure of a car still in control)."""
+
+    def __init__(self, message, time_s, partial=None):
+        super().__init__(message)
+        self.time_s = float(time_s)
+        self.partial = partial
+
+
 def _check_corners(field, mapping):
     unknown = set(mapping) - set(CORNERS)
     if unknown:
@@ -393,10 +404,17 @@ class RollingCar:
         ss.solution.file.write = False
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         wall = _time.perf_counter()
-        ok = mbs.SolveDynamic(ss)
+        try:
+            ok = mbs.SolveDynamic(ss)
+            why = "" if ok else "the solver returned failure"
+        except exu.SolverError as exc:
+            ok, why = False, str(exc)
         wall = _time.perf_counter() - wall
         if not ok:
-            raise RuntimeError(f"rolling car: time integration failed at {speed_kmh} km/h")
+            t_fail = float(mbs.sys["dynamicSolver"].it.currentTime) if "dynamicSolver" in mbs.sys else math.nan
+            partial = self._result(rec, wall, t_end_s, h, speed_kmh) if rec["time"] else None
+            raise RunFailed(f"rolling car: time integration failed at t = {t_fail:.3f} s of {t_end_s:g} s "
+                            f"(start {speed_kmh:g} km/h): {why}", t_fail, partial)
         return self._result(rec, wall, t_end_s, h, speed_kmh)
 
     _NAMES = {"x": "x_m", "y": "y_m", "z": "z_m", "vx": "vx_mps", "vy": "vy_mps", "vz": "vz_mps",
