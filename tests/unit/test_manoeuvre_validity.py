@@ -157,3 +157,50 @@ def test_braking_drift_is_explained_by_the_cog_offset_in_the_summary():
     s = ms.manoeuvre_summary(study, pd.DataFrame(rows))
     assert "+0.17 m with the body CoG -14 mm off the centre line" in s["finding"]
     assert s["run_status@unloaded,100"] == "ok" and s["points"] == 1
+
+
+def _spinning_run(t_spin=6.0, t_end=8.0, dt=0.01, ay_max=8.2):
+    """A car on its circle raising a_y to ``ay_max`` until ``t_spin``, then its side slip running away."""
+    t = np.arange(0.0, t_end, dt)
+    beta = np.where(t < t_spin, -0.02, -0.02 - 0.5 * (t - t_spin))
+    ay = np.where(t < t_spin, ay_max * t / t_spin, ay_max * np.exp(-(t - t_spin)))
+    return {"time": t, "beta_rad": beta, "ay_body_mps2": ay}
+
+
+@pytest.mark.parametrize("spun", [True, False])
+def test_a_circle_run_the_solver_gave_up_on_is_a_grip_limit_if_the_car_spun_first(monkeypatch, spun):
+    """Issue 15: the full report's unloaded and loaded 8 m/s^2 steps failed in the solver after the car had
+    spun (side slip 85 deg, wheels off the ground): a handling limit, named so, not a crash. A car still
+    on its circle when the solver stops is a numerical failure, as before."""
+    from nu_exudyn.vehicle.rolling_car import RunFailed
+    partial = _spinning_run() if spun else _circle_run(100.0, t_end=5.0)
+
+    def drive(*a, **k):
+        raise RunFailed("rolling car: time integration failed at t = 11.373 s", 11.373, partial)
+    monkeypatch.setattr(mt, "_car", lambda load_state: None)
+    monkeypatch.setattr(mt, "_driver", lambda car, man: None)
+    monkeypatch.setattr(mt, "_drive", drive)
+    out = mt.point_steady_circular("unloaded", 8.0, mt.Timing(4.5, 7.5))
+    assert out["status"] == "failed"
+    if spun:
+        t_spin = 6.0 + (math.radians(10.0) - 0.02) / 0.5        # where the side slip passes 10 deg
+        assert out["error"].startswith(f"grip limit: the car spun at t = {t_spin:.1f} s")
+        assert "a_y 8.20 m/s^2 at most, so it cannot hold 8 m/s^2" in out["error"]
+        assert "gave up on the spinning car at t = 11.4 s" in out["error"]
+    else:
+        assert out["error"].startswith("solver failure, not a handling limit")
+    # the study reads a spun step as the car's limit, a numerical one as a lower bound (circle_limit)
+    assert ("spun" in out["error"]) is spun
+
+
+def test_the_limit_is_read_against_the_steps_by_name_not_their_measured_a_y(monkeypatch):
+    """A held step's measured a_y sits below its nominal one (path radius 101 m): the step above it is
+    the next one of the grid, not itself."""
+    grid = [("unloaded", a) for a in (1.0, 2.0, 7.0, 8.0)]
+    radii = {("unloaded", 8.0): None}
+    results = _study_results([(ls, a, radii.get((ls, a), 101.0)) for ls, a in grid])
+    monkeypatch.setattr(ms, "manoeuvre_grid", lambda study, quick: grid)
+    study = type("S", (), {"name": "iso4138-steady-circular"})()
+    s = ms.manoeuvre_summary(study, ms.run_manoeuvre_study(study, _Ctx(results)))
+    assert "numerical reason" in s["max_ay_on_circle_mps2_status@unloaded"]
+    assert "8 m/s^2" in s["max_ay_on_circle_mps2_status@unloaded"]

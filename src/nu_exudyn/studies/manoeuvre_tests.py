@@ -120,14 +120,38 @@ def point_steady_circular(load_state, ay_mps2, timing: Timing):
     V = math.sqrt(ay_mps2 * R)
     profile, ramp = _entry_profile(V, R)
     timing = Timing(timing.settle_s + ramp, timing.duration_s + ramp)
+    from ..vehicle.rolling_car import RunFailed
     car = _car(load_state)
     try:
         res = _drive(car, man, t_end_s=timing.duration_s, follower=_driver(car, man), speed_profile=profile)
-    except RuntimeError as exc:
-        # the integrator gave up: a numerical failure, which says nothing of where the car leaves the circle
+    except RunFailed as exc:
+        # a car that spun first reached its grip limit, and the solver gave up on the spinning car (wheels
+        # lifting, slip angles past 90 deg); a car still on its circle failed numerically, which says
+        # nothing of where it would leave the circle
+        limit = grip_limit(exc.partial, ay_mps2)
+        if limit:
+            return {"status": "failed", "error": f"{limit}; the solver gave up on the spinning car at "
+                                                 f"t = {exc.time_s:.1f} s"}
         return {"status": "failed", "error": f"solver failure, not a handling limit: {exc}"}
     t_from = timing.duration_s - min(man.condition("steady_window_s"), timing.duration_s - timing.settle_s)
     return steady_circle_point(res, t_from, R, ay_mps2)
+
+
+def grip_limit(res, ay_mps2) -> str:
+    """The handling limit a circle run ``res`` (histories, or None) met on its way to ``ay_mps2`` ("" if
+    none): the car spun (side slip past :data:`~nu_exudyn.analysis.handling.SPIN_SIDESLIP_RAD`), having
+    held at most the a_y before it, so the car cannot hold ``ay_mps2`` on its circle."""
+    if res is None or not len(res["time"]):
+        return ""
+    beta = np.abs(res["beta_rad"])
+    over = np.flatnonzero(beta > handling.SPIN_SIDESLIP_RAD)
+    if not over.size:
+        return ""
+    i = int(over[0])
+    held = float(np.max(res["ay_body_mps2"][:i + 1]))
+    return (f"grip limit: the car spun at t = {res['time'][i]:.1f} s (side slip past "
+            f"{math.degrees(handling.SPIN_SIDESLIP_RAD):.0f} deg) after a_y {held:.2f} m/s^2 at most, so it cannot hold "
+            f"{ay_mps2:g} m/s^2 on this circle")
 
 
 def steady_circle_point(res, t_from, R, ay_mps2):
@@ -154,8 +178,9 @@ def steady_circle_point(res, t_from, R, ay_mps2):
     beta_max = float(np.max(np.abs(res["beta_rad"][late])))
     why = handling.circle_departure(radius, R, sideslip_rad=beta_max)
     if why:
+        limit = grip_limit(res, ay_mps2)
         out.update(status="failed", error=f"{why}; steering-wheel angle {m['delta_sw_rad'] * DEG:.0f} deg, "
-                                          f"a_y {ay:.2f} m/s^2 (target {ay_mps2:g})")
+                                          f"a_y {ay:.2f} m/s^2 (target {ay_mps2:g})" + (f"; {limit}" if limit else ""))
     return out
 
 

@@ -10,8 +10,10 @@ summary carries the same scalars as ``metric_unit@load_state[,variant]``; ids of
 
 A run that is not a valid test is ``failed`` with the reason and keeps its rows (for data.csv; the
 figures draw it dashed, the fits and thesis comparisons leave it out): an ISO 4138 step off its circle
-(path radius > 10 % from R) or spun, or whose solver gave up; an ISO 3888 lane change whose body leaves
-a cone lane. The summary says per run ``run_status@load_state[,variant]``: ``ok`` or ``failed: reason``.
+(path radius > 10 % from R) or spun (also when the solver then gave up on the spinning car: the step is
+past the car's grip limit), or whose solver gave up on a car still on its circle (numerical: the held
+step below it is then only a lower bound of the limit); an ISO 3888 lane change whose body leaves a cone
+lane. The summary says per run ``run_status@load_state[,variant]``: ``ok`` or ``failed: reason``.
 """
 import math
 from typing import NamedTuple
@@ -218,7 +220,9 @@ def _derived_rows(study, df) -> list:
             out.append({**base, "quantity": q, "x": math.nan, "y": float(y), "unit": unit, "thesis_value": thesis})
         held = pts[pts["holds"] > 0.5]
         if len(held):
-            limit = circle_limit(df, ls, float(held["x"].max()))
+            # the steps by name (a held step's measured a_y sits a little below its nominal one)
+            holds = _curve(df, ls, "holds_circle")
+            limit = circle_limit(df, ls, float(holds.loc[holds["y"] > 0.5, "variant"].astype(float).max()))
             metric("max_ay_on_circle", held["x"].max(), "m/s^2", 8.0 if ls == "unloaded" else math.nan)
             if limit:
                 # the highest held step is a lower bound, not the car's limit: not comparable
@@ -259,7 +263,7 @@ def _derived_rows(study, df) -> list:
 
 
 def circle_limit(df, load_state, max_held_ay) -> str:
-    """Why the highest held ISO 4138 step (``max_held_ay``) is not the car's limit ("" if it is): the
+    """Why the highest held ISO 4138 step (``max_held_ay``, its nominal a_y) is not the car's limit ("" if it is): the
     next step up did not leave the circle but failed for a numerical reason (the solver), so where the
     car would leave the circle is not known."""
     pts = df[(df["load_state"] == load_state)].drop_duplicates(["variant"])
