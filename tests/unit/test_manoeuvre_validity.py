@@ -204,3 +204,26 @@ def test_the_limit_is_read_against_the_steps_by_name_not_their_measured_a_y(monk
     s = ms.manoeuvre_summary(study, ms.run_manoeuvre_study(study, _Ctx(results)))
     assert "numerical reason" in s["max_ay_on_circle_mps2_status@unloaded"]
     assert "8 m/s^2" in s["max_ay_on_circle_mps2_status@unloaded"]
+
+
+def test_a_circle_run_that_spun_ends_early_failed_at_its_grip_limit(monkeypatch):
+    """The run stops once the side slip passes SPUN_STOP_DEG (RollingCar.run's ``stop``): failed at the
+    grip limit with the a_y held, no window read."""
+    from nu_exudyn.results import Result
+    seen = {}
+
+    def drive(car, man, **kw):
+        seen["stop"] = kw["stop"]
+        run = _spinning_run(t_end=6.8)
+        return Result(channels=run, units={k: "-" for k in run}, meta={"stopped_s": 6.79})
+    monkeypatch.setattr(mt, "_car", lambda load_state: None)
+    monkeypatch.setattr(mt, "_driver", lambda car, man: None)
+    monkeypatch.setattr(mt, "_drive", drive)
+    out = mt.point_steady_circular("loaded", 8.0, mt.Timing(4.5, 7.5))
+    assert out["status"] == "failed" and out["error"].startswith("grip limit: the car spun at t = 6.3 s")
+    assert out["error"].endswith(f"the run ended at t = 6.8 s, side slip past {mt.SPUN_STOP_DEG:g} deg")
+    stop = seen["stop"]
+    slip = math.radians(mt.SPUN_STOP_DEG)
+    assert not stop(5.0, {"v": 20.0, "vy": -20.0 * math.tan(0.9 * slip)})
+    assert stop(5.0, {"v": 20.0, "vy": -20.0 * math.tan(1.1 * slip)})
+    assert not stop(5.0, {"v": 0.5, "vy": 0.5})                 # (a car at walking pace has no side slip)

@@ -46,6 +46,11 @@ DRIVER_LAG_S = 0.1
 #: the tyres' limit at 7 m/s^2 (the car spun); ISO 4138 allows any way of reaching the steady state
 ENTRY_AY_MPS2 = 3.0
 ENTRY_AY_RATE_MPS3 = 1.0
+#: ASSUMED: an ISO 4138 run whose side slip passes this has spun for good (the loaded car at 7 m/s^2
+#: reached 15.5 deg and weaved back, the unloaded one at 8 m/s^2 went on past 90 deg until the solver gave
+#: up on the tumbling car, 4.5 s later); the run ends there, failed at its grip limit (grip_limit), instead
+#: of integrating a car that no longer tests anything
+SPUN_STOP_DEG = 30.0
 #: J-turn (ISO 7401 step): the steering-wheel step is sized as a test driver does, by a pre-run: the
 #: manoeuvre file's first guess, then scaled by the a_y asked for over the a_y it gave (two iterations;
 #: the study reports the a_y reached and the step used)
@@ -123,7 +128,8 @@ def point_steady_circular(load_state, ay_mps2, timing: Timing):
     from ..vehicle.rolling_car import RunFailed
     car = _car(load_state)
     try:
-        res = _drive(car, man, t_end_s=timing.duration_s, follower=_driver(car, man), speed_profile=profile)
+        res = _drive(car, man, t_end_s=timing.duration_s, follower=_driver(car, man), speed_profile=profile,
+                     stop=_spun)
     except RunFailed as exc:
         # a car that spun first reached its grip limit, and the solver gave up on the spinning car (wheels
         # lifting, slip angles past 90 deg); a car still on its circle failed numerically, which says
@@ -133,8 +139,16 @@ def point_steady_circular(load_state, ay_mps2, timing: Timing):
             return {"status": "failed", "error": f"{limit}; the solver gave up on the spinning car at "
                                                  f"t = {exc.time_s:.1f} s"}
         return {"status": "failed", "error": f"solver failure, not a handling limit: {exc}"}
+    if res.meta.get("stopped_s") is not None:
+        return {"status": "failed", "error": f"{grip_limit(res, ay_mps2)}; the run ended at t = "
+                                             f"{res.meta['stopped_s']:.1f} s, side slip past {SPUN_STOP_DEG:g} deg"}
     t_from = timing.duration_s - min(man.condition("steady_window_s"), timing.duration_s - timing.settle_s)
     return steady_circle_point(res, t_from, R, ay_mps2)
+
+
+def _spun(t, state) -> bool:
+    """The circle run's outcome is decided: the car has spun (:data:`SPUN_STOP_DEG`)."""
+    return state["v"] > 1.0 and abs(math.atan2(state["vy"], state["v"])) > math.radians(SPUN_STOP_DEG)
 
 
 def grip_limit(res, ay_mps2) -> str:

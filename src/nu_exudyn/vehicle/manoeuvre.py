@@ -77,7 +77,7 @@ def path_follower(car, man) -> PathFollower:
 
 def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, path=None,
           event_s=None, chassis_load=None, follower=None, max_steer_rate_radps=5.0, steer_lag_s=0.0,
-          anti_lock=None, speed_profile=None):
+          anti_lock=None, speed_profile=None, stop=None):
     """Run ``man`` on ``car`` (a :class:`~nu_exudyn.vehicle.rolling_car.RollingCar`) and return the
     Result. ``speed_mps``, ``t_end_s``, ``event_s`` override the manoeuvre's; ``path`` a placed path
     (default: the manoeuvre's, through the start pose); ``chassis_load(t, state)`` a side load;
@@ -87,7 +87,8 @@ def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, p
     the implicit solver does not survive in one step. ``steer_lag_s``: a first-order lag on the
     follower's command (a driver's neuromuscular lag; 0: none). ``anti_lock``: an ABS
     (:class:`~nu_exudyn.vehicle.anti_lock.SlipControl`) on the brakes. ``speed_profile(t)``: the cruise
-    control's set speed [m/s] over time; the car starts at ``speed_profile(0)`` (not with ``speed_mps``)."""
+    control's set speed [m/s] over time; the car starts at ``speed_profile(0)`` (not with ``speed_mps``).
+    ``stop(t, state) -> bool``: end the run early once the outcome is decided (see ``RollingCar.run``)."""
     if speed_profile is not None and speed_mps is not None:
         raise ValueError("drive: give speed_mps or speed_profile, not both")
     V = float(speed_profile(0.0) if speed_profile is not None
@@ -128,7 +129,7 @@ def drive(car, man, speed_mps=None, t_end_s=None, step_s=2e-3, record_every=5, p
             last[0] += min(max(step, -dmax), dmax)
             return last[0]
     res = car.run(V * 3.6, t_end, step_s=step_s, drive=drive_ctl, brake=brake, steer=steer,
-                  chassis_load=chassis_load, record_every=record_every, anti_lock=anti_lock)
+                  chassis_load=chassis_load, record_every=record_every, anti_lock=anti_lock, stop=stop)
     res.meta.update({"manoeuvre": man.name, "manoeuvre_digest": man.digest(), "event_s": event})
     return res
 

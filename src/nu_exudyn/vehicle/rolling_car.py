@@ -258,7 +258,7 @@ class RollingCar:
 
     def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, steer=None, chassis_load=None,
             record_every=1, spectral_radius=0.8, progress=None, newton_tolerance=1e-8, anti_lock=None,
-            initial_state: CarState = None) -> Result:
+            initial_state: CarState = None, stop=None) -> Result:
         """Drive from ``speed_kmh`` (straight ahead, settled) for ``t_end_s``.
 
         ``drive``: controller with ``step(dt, v_mps) -> torque`` (None: :meth:`default_cruise` at the
@@ -269,6 +269,9 @@ class RollingCar:
         (crosswind), world y and z. ``anti_lock``: a :class:`~nu_exudyn.vehicle.anti_lock.SlipControl`
         that scales each wheel's brake torque (None: no ABS). ``initial_state``: a :class:`CarState`
         (:meth:`get_state`) to continue from instead of the settled standstill car set to the speed.
+        ``stop(t, state) -> bool``: end the run at the first step where it says True (a manoeuvre whose
+        outcome is decided, e.g. a car that spun); the Result's ``meta["stopped_s"]`` is then that time
+        (else None) and its histories end there.
         """
         V = float(speed_kmh) / 3.6
         if not (math.isfinite(V) and V >= 0.0):
@@ -307,9 +310,13 @@ class RollingCar:
                 rec[f"{name}_{q}"] = []
         h = float(step_s)
         counter = [0]
+        stopped = [None]
 
         def pre_step(mbs_, t):
-            st = self.state() if (steer_fn is not None or chassis_load is not None) else None
+            st = self.state() if (steer_fn is not None or chassis_load is not None or stop is not None) else None
+            if stop is not None and stop(t, st):
+                stopped[0] = float(t)
+                return False            # Exudyn ends the integration here, successfully
             if self.drive is not None:
                 v = float(np.asarray(mbs_.GetNodeOutput(chassis_node, _VEL))[0]) if st is None else st["v"]
                 self._drive_torque = self.drive.step(h, v)
@@ -415,7 +422,9 @@ class RollingCar:
             partial = self._result(rec, wall, t_end_s, h, speed_kmh) if rec["time"] else None
             raise RunFailed(f"rolling car: time integration failed at t = {t_fail:.3f} s of {t_end_s:g} s "
                             f"(start {speed_kmh:g} km/h): {why}", t_fail, partial)
-        return self._result(rec, wall, t_end_s, h, speed_kmh)
+        res = self._result(rec, wall, t_end_s, h, speed_kmh)
+        res.meta["stopped_s"] = stopped[0]
+        return res
 
     _NAMES = {"x": "x_m", "y": "y_m", "z": "z_m", "vx": "vx_mps", "vy": "vy_mps", "vz": "vz_mps",
               "ax": "ax_mps2", "ay": "ay_mps2", "az": "az_mps2", "roll": "roll_rad", "pitch": "pitch_rad",

@@ -9,10 +9,12 @@ solves use system-wide numerical differentiation (see ``vehicle.solver.static_se
 A strut is measured along a line through two points that stay on its axis (McPherson: the top mount and
 the hub's strut point), so the length change is the strut travel whatever the chassis does.
 """
+import math
+
 import exudyn as exu
-import numpy as np
 
 LEFT, RIGHT = 1, -1
+_POS = exu.OutputVariableType.Position
 
 
 class StrutPair:
@@ -38,10 +40,12 @@ class StrutPair:
         """Current strut extension L - L0 [m] (negative = compressed, bump)."""
         # from the marker positions: the connector's own output would call its user function (and so
         # this one again)
+        # (floats, not numpy: called in every Newton iteration of every step, where three-element arrays
+        # cost a third of a manoeuvre's solve; and a diverging state gives inf, not numpy's overflow warning)
         m0, m1 = self._markers[side]
-        pos = exu.OutputVariableType.Position
-        d = np.array(self.mbs.GetMarkerOutput(m1, pos)) - np.array(self.mbs.GetMarkerOutput(m0, pos))
-        return float(np.linalg.norm(d)) - self.length0_m[side]
+        a, b = self.mbs.GetMarkerOutput(m1, _POS), self.mbs.GetMarkerOutput(m0, _POS)
+        dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+        return math.sqrt(dx * dx + dy * dy + dz * dz) - self.length0_m[side]
 
     def _tension(self, side):
         def tension(dL, dL_t):
