@@ -20,7 +20,12 @@ from ..driver.manoeuvres import load_manoeuvre
 from ..driver.paths import iso3888_1_gates
 
 DEG = 180.0 / math.pi
-STEP_S = 2e-3              # measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report)
+#: measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report); and the random steer at
+#: 100 km/h (6 s quick input): 1 against 2 ms moves its gains, phase and coherences by < 0.7 %, while 4 ms
+#: breaks it (a_y coherence 0.87 -> 0.62, yaw phase at 1 Hz -19.6 -> -28.5 deg) and a 5 ms steering step
+#: oscillates: the tyres' slip states are stepped outside the implicit solve (staggered), which needs a
+#: step well below their time constant sigma / V, 10-20 ms at 100 km/h. 2 ms is the largest safe step
+STEP_S = 2e-3
 RECORD_S = 0.01            # histories at 100 Hz: 25 samples per period of 4 Hz
 #: ASSUMED driver's feed-forward understeer [rad/(m/s^2)] (road wheel, all path-following tests): about
 #: what the car needs (measured at 4 m/s^2 on the circle: (49 - 29.7) deg / 18.3 / 4 m/s^2 unloaded,
