@@ -20,7 +20,12 @@ from ..driver.manoeuvres import load_manoeuvre
 from ..driver.paths import iso3888_1_gates
 
 DEG = 180.0 / math.pi
-STEP_S = 2e-3              # measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report)
+#: measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report); and the random steer at
+#: 100 km/h (6 s quick input): 1 against 2 ms moves its gains, phase and coherences by < 0.7 %, while 4 ms
+#: breaks it (a_y coherence 0.87 -> 0.62, yaw phase at 1 Hz -19.6 -> -28.5 deg) and a 5 ms steering step
+#: oscillates: the tyres' slip states are stepped outside the implicit solve (staggered), which needs a
+#: step well below their time constant sigma / V, 10-20 ms at 100 km/h. 2 ms is the largest safe step
+STEP_S = 2e-3
 RECORD_S = 0.01            # histories at 100 Hz: 25 samples per period of 4 Hz
 #: ASSUMED driver's feed-forward understeer [rad/(m/s^2)] (road wheel, all path-following tests): about
 #: what the car needs (measured at 4 m/s^2 on the circle: (49 - 29.7) deg / 18.3 / 4 m/s^2 unloaded,
@@ -46,6 +51,11 @@ DRIVER_LAG_S = 0.1
 #: the tyres' limit at 7 m/s^2 (the car spun); ISO 4138 allows any way of reaching the steady state
 ENTRY_AY_MPS2 = 3.0
 ENTRY_AY_RATE_MPS3 = 1.0
+#: ASSUMED: an ISO 4138 run whose side slip passes this has spun for good (the loaded car at 7 m/s^2
+#: reached 15.5 deg and weaved back, the unloaded one at 8 m/s^2 went on past 90 deg until the solver gave
+#: up on the tumbling car, 4.5 s later); the run ends there, failed at its grip limit (grip_limit), instead
+#: of integrating a car that no longer tests anything
+SPUN_STOP_DEG = 30.0
 #: J-turn (ISO 7401 step): the steering-wheel step is sized as a test driver does, by a pre-run: the
 #: manoeuvre file's first guess, then scaled by the a_y asked for over the a_y it gave (two iterations;
 #: the study reports the a_y reached and the step used)
@@ -120,14 +130,47 @@ def point_steady_circular(load_state, ay_mps2, timing: Timing):
     V = math.sqrt(ay_mps2 * R)
     profile, ramp = _entry_profile(V, R)
     timing = Timing(timing.settle_s + ramp, timing.duration_s + ramp)
+    from ..vehicle.rolling_car import RunFailed
     car = _car(load_state)
     try:
-        res = _drive(car, man, t_end_s=timing.duration_s, follower=_driver(car, man), speed_profile=profile)
-    except RuntimeError as exc:
-        # the integrator gave up: a numerical failure, which says nothing of where the car leaves the circle
+        res = _drive(car, man, t_end_s=timing.duration_s, follower=_driver(car, man), speed_profile=profile,
+                     stop=_spun)
+    except RunFailed as exc:
+        # a car that spun first reached its grip limit, and the solver gave up on the spinning car (wheels
+        # lifting, slip angles past 90 deg); a car still on its circle failed numerically, which says
+        # nothing of where it would leave the circle
+        limit = grip_limit(exc.partial, ay_mps2)
+        if limit:
+            return {"status": "failed", "error": f"{limit}; the solver gave up on the spinning car at "
+                                                 f"t = {exc.time_s:.1f} s"}
         return {"status": "failed", "error": f"solver failure, not a handling limit: {exc}"}
+    if res.meta.get("stopped_s") is not None:
+        return {"status": "failed", "error": f"{grip_limit(res, ay_mps2)}; the run ended at t = "
+                                             f"{res.meta['stopped_s']:.1f} s, side slip past {SPUN_STOP_DEG:g} deg"}
     t_from = timing.duration_s - min(man.condition("steady_window_s"), timing.duration_s - timing.settle_s)
     return steady_circle_point(res, t_from, R, ay_mps2)
+
+
+def _spun(t, state) -> bool:
+    """The circle run's outcome is decided: the car has spun (:data:`SPUN_STOP_DEG`)."""
+    return state["v"] > 1.0 and abs(math.atan2(state["vy"], state["v"])) > math.radians(SPUN_STOP_DEG)
+
+
+def grip_limit(res, ay_mps2) -> str:
+    """The handling limit a circle run ``res`` (histories, or None) met on its way to ``ay_mps2`` ("" if
+    none): the car spun (side slip past :data:`~nu_exudyn.analysis.handling.SPIN_SIDESLIP_RAD`), having
+    held at most the a_y before it, so the car cannot hold ``ay_mps2`` on its circle."""
+    if res is None or not len(res["time"]):
+        return ""
+    beta = np.abs(res["beta_rad"])
+    over = np.flatnonzero(beta > handling.SPIN_SIDESLIP_RAD)
+    if not over.size:
+        return ""
+    i = int(over[0])
+    held = float(np.max(res["ay_body_mps2"][:i + 1]))
+    return (f"grip limit: the car spun at t = {res['time'][i]:.1f} s (side slip past "
+            f"{math.degrees(handling.SPIN_SIDESLIP_RAD):.0f} deg) after a_y {held:.2f} m/s^2 at most, so it cannot hold "
+            f"{ay_mps2:g} m/s^2 on this circle")
 
 
 def steady_circle_point(res, t_from, R, ay_mps2):
@@ -154,8 +197,9 @@ def steady_circle_point(res, t_from, R, ay_mps2):
     beta_max = float(np.max(np.abs(res["beta_rad"][late])))
     why = handling.circle_departure(radius, R, sideslip_rad=beta_max)
     if why:
+        limit = grip_limit(res, ay_mps2)
         out.update(status="failed", error=f"{why}; steering-wheel angle {m['delta_sw_rad'] * DEG:.0f} deg, "
-                                          f"a_y {ay:.2f} m/s^2 (target {ay_mps2:g})")
+                                          f"a_y {ay:.2f} m/s^2 (target {ay_mps2:g})" + (f"; {limit}" if limit else ""))
     return out
 
 

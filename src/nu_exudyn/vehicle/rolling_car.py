@@ -35,6 +35,17 @@ _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.Ang
 _COORD = exu.OutputVariableType.Coordinates
 
 
+class RunFailed(RuntimeError):
+    """The time integration of :meth:`RollingCar.run` gave up at ``time_s``; ``partial`` is the Result
+    recorded up to there (None if nothing was recorded), so a caller can say what the car was doing
+    when it failed (a handling limit reached, or a numerical failure of a car still in control)."""
+
+    def __init__(self, message, time_s, partial=None):
+        super().__init__(message)
+        self.time_s = float(time_s)
+        self.partial = partial
+
+
 def _check_corners(field, mapping):
     unknown = set(mapping) - set(CORNERS)
     if unknown:
@@ -268,7 +279,7 @@ class RollingCar:
 
     def run(self, speed_kmh, t_end_s, step_s=1e-3, drive=None, brake=None, steer=None, chassis_load=None,
             record_every=1, spectral_radius=0.8, progress=None, newton_tolerance=1e-8, anti_lock=None,
-            initial_state: CarState = None, record=None) -> Result:
+            initial_state: CarState = None, record=None, stop=None) -> Result:
         """Drive from ``speed_kmh`` (straight ahead, settled) for ``t_end_s``.
 
         ``drive``: controller with ``step(dt, v_mps) -> torque`` (None: :meth:`default_cruise` at the
@@ -283,6 +294,9 @@ class RollingCar:
         ``time`` and ``drive_torque_Nm`` always), None: all; each group of channels costs Exudyn output
         calls every step, so a rig that reads a few records those (a tyre's channels refresh its
         ``last`` Fz and phi only when recorded).
+        ``stop(t, state) -> bool``: end the run at the first step where it says True (a manoeuvre whose
+        outcome is decided, e.g. a car that spun); the Result's ``meta["stopped_s"]`` is then that time
+        (else None) and its histories end there.
         """
         V = float(speed_kmh) / 3.6
         if not (math.isfinite(V) and V >= 0.0):
@@ -321,9 +335,13 @@ class RollingCar:
                 rec[f"{name}_{q}"] = []
         h = float(step_s)
         counter = [0]
+        stopped = [None]
 
         def pre_step(mbs_, t):
-            st = self.state() if (steer_fn is not None or chassis_load is not None) else None
+            st = self.state() if (steer_fn is not None or chassis_load is not None or stop is not None) else None
+            if stop is not None and stop(t, st):
+                stopped[0] = float(t)
+                return False            # Exudyn ends the integration here, successfully
             if self.drive is not None:
                 v = float(np.asarray(mbs_.GetNodeOutput(chassis_node, _VEL))[0]) if st is None else st["v"]
                 self._drive_torque = self.drive.step(h, v)
@@ -438,11 +456,20 @@ class RollingCar:
         ss.solution.file.write = False
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
         wall = _time.perf_counter()
-        ok = mbs.SolveDynamic(ss)
+        try:
+            ok = mbs.SolveDynamic(ss)
+            why = "" if ok else "the solver returned failure"
+        except exu.SolverError as exc:
+            ok, why = False, str(exc)
         wall = _time.perf_counter() - wall
         if not ok:
-            raise RuntimeError(f"rolling car: time integration failed at {speed_kmh} km/h")
-        return self._result(rec, wall, t_end_s, h, speed_kmh)
+            t_fail = float(mbs.sys["dynamicSolver"].it.currentTime) if "dynamicSolver" in mbs.sys else math.nan
+            partial = self._result(rec, wall, t_end_s, h, speed_kmh) if rec["time"] else None
+            raise RunFailed(f"rolling car: time integration failed at t = {t_fail:.3f} s of {t_end_s:g} s "
+                            f"(start {speed_kmh:g} km/h): {why}", t_fail, partial)
+        res = self._result(rec, wall, t_end_s, h, speed_kmh)
+        res.meta["stopped_s"] = stopped[0]
+        return res
 
     _NAMES = {"x": "x_m", "y": "y_m", "z": "z_m", "vx": "vx_mps", "vy": "vy_mps", "vz": "vz_mps",
               "ax": "ax_mps2", "ay": "ay_mps2", "az": "az_mps2", "roll": "roll_rad", "pitch": "pitch_rad",

@@ -40,6 +40,7 @@ class StrutPair:
         """Current strut extension L - L0 [m] (negative = compressed, bump)."""
         # from the marker positions: the connector's own output would call its user function (and so
         # this one again); it runs in every residual of the other strut, so plain floats, not numpy
+        # (and a diverging state gives inf, not numpy's overflow warning)
         m0, m1 = self._markers[side]
         out = self.mbs.GetMarkerOutput
         return math.dist(out(m0, _POS).tolist(), out(m1, _POS).tolist()) - self.length0_m[side]
