@@ -11,7 +11,7 @@ is an ODE2 node with the sidewall matrices plus the tread ODE1.
 Forces reported (Fx, Fz) are those on the rim, what the axle measures: the contact forces plus the
 unbalance for the single-point tyre, the sidewall forces for the ring.
 """
-from dataclasses import dataclass, asdict, replace
+from dataclasses import dataclass, asdict
 import math
 
 import exudyn as exu
@@ -19,10 +19,9 @@ import numpy as np
 
 from ..errors import InputError
 from ..models.contact import ContactLaw
-from ..models.nonuniformity import Nonuniformity
 from ..models.tyre_body import SinglePoint, tyre_body
 from ..results import Result
-from ._inplane import CyclicState, InPlaneSystem, RevolutionMap, block_arrays, periodic_start, place
+from ._inplane import InPlaneSystem, block_arrays, place
 from .steady import DEFAULT as STEADY_RULE, ORDERS as STEADY_ORDERS, point_status, steady_point, with_rule
 
 
@@ -53,7 +52,7 @@ class AxleMotion:
         return r_nom - self.z0_m * math.sin(2 * math.pi * self.freq_hz * t)
 
 
-class FixedAxleRig(RevolutionMap):
+class FixedAxleRig:
     """One fixed-axle operating point: tyre body, wheel inertia, speed, axle motion.
 
     ``body``: a :class:`~nu_exudyn.models.tyre_body.TyreBody`; None: the single-point tyre carrying
@@ -79,12 +78,7 @@ class FixedAxleRig(RevolutionMap):
         M[0, 0] = self.Iw - self.body.spin_inertia_kgm2       # the rim: the body carries the rest
         self.rows = place(self.body, M, K, D, (None, None, 0), 1)
         self.contact_rows = tuple(self.rows[i] for i in self.body.contact_slots)
-        self.cyclic_state = CyclicState(n, (self.rows[2], self.contact_rows[2]), self.contact_rows[2])
         self.system = InPlaneSystem(M, K, D, self._forces)
-        if self.body.coordinates and not axle.z0_m:
-            # a body of its own (the ring) starts on the linearised rig's periodic response and the
-            # periodic state is solved (rigs.steady's solve mode), as the quarter car's
-            self.periodicity = replace(STEADY_RULE, solve_every=SOLVE_EVERY, max_revolutions=80)
 
     def _forces(self, t, q, q_t, u):
         ix, iz, ith = self.contact_rows
@@ -168,15 +162,8 @@ class FixedAxleRig(RevolutionMap):
         # wheel-tread mode (V / 2 sigma of the whole tyre)
         Om0 = self.V / self.law.re0_m
         q_own, v_own = self.body.static_state(self.tyre.Fz0_N, Om0)
-        x0 = [0.0, *q_own, Om0, *v_own, 0.0]
-        if getattr(self, "periodicity", STEADY_RULE).solve_every:
-            if not self.law.nonuniformity.is_uniform:
-                uniform = FixedAxleRig(self.law, self.Iw, self.V, self.axle, self.solver,
-                                       body=tyre_body(self.body.name, self.tyre, Nonuniformity()))
-                x0 = periodic_start(self.system, uniform.system, x0, Om0)
-            return x0, 0.0, Om0
         rates = self.body.decay_rates() + [self.V / (2 * self.tyre.sigma_kappa_m)]
-        return x0, SETTLE_FACTOR / min(rates), Om0
+        return [0.0, *q_own, Om0, *v_own, 0.0], SETTLE_FACTOR / min(rates), Om0
 
     def body_frequencies_fixed_rim_hz(self) -> np.ndarray:
         """In-plane natural frequencies of the tyre body on a fixed (non-rotating) rim, no road contact,
@@ -196,7 +183,6 @@ PERIODIC_TOL = STEADY_RULE.tolerance       # max change between the last two rev
 FORCE_FLOOR_N = STEADY_RULE.force_floor_N  # below this peak-to-peak a signal counts as flat for the periodicity test
 SETTLE_FACTOR = math.log(100.0)   # starting from the linear periodic state, wait until 1 % is left
 MAX_EXTENSIONS = STEADY_RULE.max_extensions
-SOLVE_EVERY = 4          # a body of its own: revolutions per extrapolation jump of the solve mode
 ORDERS = STEADY_ORDERS
 
 
