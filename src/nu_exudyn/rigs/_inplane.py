@@ -67,7 +67,7 @@ class RevolutionMap:
         return self.cyclic_state.with_vector(state, z)
 
 
-def periodic_start(nonuniform: "InPlaneSystem", uniform: "InPlaneSystem", x0, Omega: float,
+def harmonic_balance_start(nonuniform: "InPlaneSystem", uniform: "InPlaneSystem", x0, Omega: float,
                    samples: int = 128) -> list:
     """A start on the linearised system's periodic response (harmonic balance, orders 1..samples/2 - 1).
 

@@ -26,14 +26,14 @@ from ..models.tyre_body import couple, tyre_body
 from ..params.quarter_car import QuarterCarParams, load_quarter_car
 from ..params.tyre import TyreParams, load_tyre
 from ..results import Result
-from ._inplane import CyclicState, InPlaneSystem, RevolutionMap, block_arrays, periodic_start, place
+from ._inplane import CyclicState, InPlaneSystem, RevolutionMap, block_arrays, harmonic_balance_start, place
 from .steady import Periodicity
 
 SETTLE_FACTOR = math.log(1000.0)    # starts from static equilibrium: the full forced transient must die
 # the periodic state is solved (rigs.steady's solve mode: reduced-rank extrapolation over the revolution
-# map) from the linearised quarter car's periodic response (_inplane.periodic_start), so nothing is waited
-# for; without that start, a tenth of the time the slowest mode needs to fall to 1/1000 (the jumps remove
-# the rest). Measured on runout + stiffness at 2-150 km/h, both tyre bodies, against waiting 10x longer at
+# map) from the linearised quarter car's periodic response (_inplane.harmonic_balance_start), so nothing
+# is waited for; without that start, a tenth of the time the slowest mode needs to fall to 1/1000 (the
+# jumps remove the rest). Measured on runout + stiffness at 2-150 km/h, both tyre bodies, against waiting 10x longer at
 # a 0.1 % tolerance: 0.5-3 s simulated instead of 4.4-11.5 s, pp amplitudes within the 1 % tolerance
 SOLVE_SETTLE_FRACTION = 0.1
 SOLVE_EVERY = 4                     # revolutions per jump: removes the 3 slowest modes left (body, hop, slip)
@@ -126,7 +126,7 @@ class QuarterCarRig(RevolutionMap):
         if self.linear_start and not self.nonuniformity.is_uniform:
             uniform = QuarterCarRig(self.tyre, Nonuniformity(), self.V, self.tyre_model, car=self.car,
                                     solver=self.solver)
-            x0 = periodic_start(self._system(), uniform._system(), x0, self.Omega0)
+            x0 = harmonic_balance_start(self._system(), uniform._system(), x0, self.Omega0)
         modes = self.eigenmodes()
         rates = [m["damping_ratio"] * 2 * math.pi * m["freq_hz"] for m in modes if m["freq_hz"] > 0.1]
         rates.append(self.V / (2 * self.tyre.sigma_kappa_m))
