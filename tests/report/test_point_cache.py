@@ -89,20 +89,30 @@ def test_editing_one_profile_or_entry_reruns_only_its_points(tmp_path, root_copy
     assert _names(simulated) == ["harmonic"] and len(simulated) == 2
 
 
-def test_failed_points_are_not_stored_and_retried(tmp_path, profiles, simulated, monkeypatch):
+@pytest.mark.parametrize("error, retried", [("RuntimeError: injected", False),
+                                            ("timeout: the point ran over its 600 s wall-clock limit", True),
+                                            ("worker: the point's process ended (exit code -9) before returning", True)])
+def test_a_failed_point_is_kept_unless_the_machine_failed_it(tmp_path, profiles, simulated, monkeypatch,
+                                                               error, retried):
+    """A point's own failure (not periodic, a solver's divergence) is its result: served again, not
+    simulated again; a failure of the machine's (its time limit, a lost worker) is retried next run."""
     import nu_exudyn.pipeline.runner as runner
     counting = runner.map_points
 
     def first_fails(fn, args, *a, **kw):
         rows = counting(fn, args, *a, **kw)
-        rows[0] = {"status": "failed", "error": "RuntimeError: injected"}
+        rows[0] = {"status": "failed", "error": error}
         return rows
     monkeypatch.setattr(runner, "map_points", first_fails)
     [run] = _run(profiles[:1], tmp_path)
     assert run.summary["failed_points"] == 1
     monkeypatch.setattr(runner, "map_points", counting)
     [run] = _run(profiles[:1], tmp_path)
-    assert simulated == [simulated[0], simulated[1], simulated[0]] and run.summary["failed_points"] == 0
+    if retried:
+        assert simulated == [simulated[0], simulated[1], simulated[0]] and run.summary["failed_points"] == 0
+    else:
+        assert len(simulated) == 2 and run.summary["failed_points"] == 1
+        assert (run.df["error"] == error).any()
 
 
 def test_damaged_point_entry_is_discarded_and_recomputed(tmp_path, profiles, simulated, capsys, monkeypatch):

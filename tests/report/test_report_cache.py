@@ -73,7 +73,11 @@ def test_moved_checkout_keeps_its_keys(two_studies, root_copy, monkeypatch):
     assert cache_key(s, True)[0] == k_copy               # same contents under another root
 
 
-def test_failed_points_are_not_cached(tmp_path, two_studies, monkeypatch):
+@pytest.mark.parametrize("error, rerun", [("RuntimeError: injected", False),
+                                          ("timeout: the point ran over its 600 s wall-clock limit", True)])
+def test_a_table_is_cached_unless_the_machine_failed_a_point(tmp_path, two_studies, monkeypatch, error, rerun):
+    """A study whose failed points failed on their own (not periodic, a divergence) is cached like any; one
+    with a point that ran out of time (executor.RETRIED_FAILURES) is simulated again."""
     import nu_exudyn.pipeline.runner as runner
     real = runner.run_study
     calls = []
@@ -81,13 +85,14 @@ def test_failed_points_are_not_cached(tmp_path, two_studies, monkeypatch):
     def half_failing(study, *a, **kw):
         calls.append(study.name)
         df = real(study, *a, **kw)
-        df.loc[0, ["status", "error"]] = ["failed", "RuntimeError: injected"]
+        df.loc[0, ["status", "error"]] = ["failed", error]
         return df
     monkeypatch.setattr(runner, "run_study", half_failing)
     first = _run(two_studies[:1], tmp_path)
     assert first[0].summary["failed_points"] == 1 and not first[0].failed
-    _run(two_studies[:1], tmp_path)
-    assert calls == ["t-bias", "t-bias"]
+    again = _run(two_studies[:1], tmp_path)
+    assert calls == (["t-bias", "t-bias"] if rerun else ["t-bias"])
+    assert again[0].summary["failed_points"] == 1
 
 
 def _entry_csv(tmp_path):

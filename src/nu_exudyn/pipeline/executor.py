@@ -46,6 +46,19 @@ def point_timeout_s() -> float | None:
     return value or None
 
 
+#: failures that tell of the machine rather than of the point (its wall-clock limit, a lost worker, memory):
+#: retried by the next run. Any other failed point (not periodic, a grip limit, a solver's divergence) is the
+#: point's own result -- the cache keys hold the code and every input, so it would fail the same way again --
+#: and is kept like an ok one (``--no-cache`` or the cache's refresh retries it)
+RETRIED_FAILURES = ("timeout:", "worker:", "MemoryError", "KilledWorker", "CommClosedError", "CancelledError")
+
+
+def retried(row) -> bool:
+    """A failed row whose failure is the machine's (:data:`RETRIED_FAILURES`): not to be cached."""
+    return (row is not None and row.get("status") == "failed"
+            and str(row.get("error", "")).startswith(RETRIED_FAILURES))
+
+
 def _timeout_row(limit_s: float) -> dict:
     return {"status": "failed",
             "error": f"timeout: the point ran over its {limit_s:g} s wall-clock limit ({TIMEOUT_ENV})"}

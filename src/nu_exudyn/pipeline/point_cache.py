@@ -10,7 +10,8 @@ solver settings (the same :func:`cache.versions` as the study key: a code change
 An entry is one file ``ROOT/points/kk/KEY.json``: a first line of metadata recording the sha256 of the
 rest, the point's row as JSON (tuples and numpy arrays tagged, so the row comes back as it was made).
 Written atomically (temporary file, rename); one whose checksum no longer matches is discarded and the
-point recomputed. Only points that did not fail are stored: a failed point is retried next time.
+point recomputed. A failed point is stored as the point's result, except a failure of the machine's
+(``executor.RETRIED_FAILURES``: its wall-clock limit, a lost worker), which the next run retries.
 
 The study-level cache (``cache.ResultCache``) stays the fast path for an unchanged study; this one
 serves the points of a study whose key moved.
@@ -27,6 +28,7 @@ import numpy as np
 from ..params.tyre import tyre_files
 from ..studies.kinds import kind_of
 from .cache import _file_id, versions
+from .executor import retried
 
 
 class NotStorable(TypeError):
@@ -169,7 +171,7 @@ def point_key(study, point, fn, quick: bool, tyre=None, hashes=None) -> tuple[st
 def point_cached(study, quick: bool, tyre, store: PointCache | None, refresh: bool, map_points):
     """A point mapper (``RunContext.map_points``) for ``study``'s points: each point is served from
     ``store`` when its key is there (not when ``refresh``), the rest go to ``map_points`` (the executor),
-    and every point that did not fail is stored. ``store`` None: ``map_points`` itself.
+    and every point is stored but those whose failure was the machine's (``executor.retried``). ``store`` None: ``map_points`` itself.
 
     ``stats`` (attribute of the returned mapper): points served and simulated, for the caller's summary."""
     if store is None:
@@ -194,7 +196,7 @@ def point_cached(study, quick: bool, tyre, store: PointCache | None, refresh: bo
         fresh = map_points(fn, [grid[i] for i in todo], jobs, label, shifted) if todo else []
         for i, row in zip(todo, fresh):
             rows[i] = row
-            if keys[i] is not None and row.get("status") != "failed":
+            if keys[i] is not None and not retried(row):
                 store.put(keys[i][0], row, {"study": study.name, "kind": keys[i][1]["kind"], "point": keys[i][1]["point"]})
         return rows
 

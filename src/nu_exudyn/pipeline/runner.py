@@ -13,7 +13,7 @@ from ..studies import get_study, run_study
 from ..studies.kinds import kind_of
 from ..studies.run import study_summary
 from .cache import ResultCache, cache_key
-from .executor import map_points
+from .executor import map_points, retried
 from .point_cache import point_cached, points_of
 
 
@@ -84,7 +84,8 @@ def _table(study, quick, jobs, tyre, cache, refresh, progress, inputs, stats=Non
     wall = round(time.time() - t0, 2)
     if stats is not None:
         stats.update(getattr(mapper, "stats", {}))
-    if cache is not None and (df["status"] != "failed").all():
+    # a table is kept unless a point failed for the machine's reasons (executor.retried): those rerun
+    if cache is not None and not any(retried(r) for r in df.to_dict("records")):
         summary = study_summary(study, df, load_tyre(tyre or study.tyre))
         if stats is not None:
             stats["summary"] = summary
