@@ -68,7 +68,7 @@ class RevolutionMap:
 
 
 def harmonic_balance_start(nonuniform: "InPlaneSystem", uniform: "InPlaneSystem", x0, Omega: float,
-                   samples: int = 128) -> list:
+                           samples: int = 128) -> list:
     """A start on the linearised system's periodic response (harmonic balance, orders 1..samples/2 - 1).
 
     ``x0`` = [q, q_t, u] is the uniform tyre's steady rolling state (q_t constant: the angles turn at

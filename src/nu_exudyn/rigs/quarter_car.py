@@ -33,8 +33,9 @@ SETTLE_FACTOR = math.log(1000.0)    # starts from static equilibrium: the full f
 # the periodic state is solved (rigs.steady's solve mode: reduced-rank extrapolation over the revolution
 # map) from the linearised quarter car's periodic response (_inplane.harmonic_balance_start), so nothing
 # is waited for; without that start, a tenth of the time the slowest mode needs to fall to 1/1000 (the
-# jumps remove the rest). Measured on runout + stiffness at 2-150 km/h, both tyre bodies, against waiting 10x longer at
-# a 0.1 % tolerance: 0.5-3 s simulated instead of 4.4-11.5 s, pp amplitudes within the 1 % tolerance
+# jumps remove the rest). Measured on runout + stiffness at 2-150 km/h, both tyre bodies, against
+# waiting 10x longer at a 0.1 % tolerance: 0.5-3 s simulated instead of 4.4-11.5 s, pp amplitudes within
+# the 1 % tolerance
 SOLVE_SETTLE_FRACTION = 0.1
 SOLVE_EVERY = 4                     # revolutions per jump: removes the 3 slowest modes left (body, hop, slip)
 CARRIER_ROWS = (None, 1, 2)         # the rim's x (held), z (the hub's) and spin in q
@@ -127,13 +128,13 @@ class QuarterCarRig(RevolutionMap):
             uniform = QuarterCarRig(self.tyre, Nonuniformity(), self.V, self.tyre_model, car=self.car,
                                     solver=self.solver)
             x0 = harmonic_balance_start(self._system(), uniform._system(), x0, self.Omega0)
+        if self.periodicity.solve_every and self.linear_start:
+            return x0, 0.0, self.Omega0              # on the periodic response: nothing to wait for
         modes = self.eigenmodes()
         rates = [m["damping_ratio"] * 2 * math.pi * m["freq_hz"] for m in modes if m["freq_hz"] > 0.1]
         rates.append(self.V / (2 * self.tyre.sigma_kappa_m))
         settle = SETTLE_FACTOR / max(min(rates), 1e-3)
-        if self.periodicity.solve_every:
-            settle = 0.0 if self.linear_start else SOLVE_SETTLE_FRACTION * settle
-        return x0, settle, self.Omega0
+        return x0, settle * (SOLVE_SETTLE_FRACTION if self.periodicity.solve_every else 1.0), self.Omega0
 
     def run(self, t_end: float, x0, period_s: float) -> Result:
         s = self.solver
