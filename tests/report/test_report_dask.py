@@ -19,8 +19,10 @@ def _square_or_fail(x):
 
 @pytest.fixture
 def cluster():
+    # ":0": a free port for the scheduler's HTTP server; None binds 8787, which the montecarlo dask test's
+    # cluster on the other xdist worker may hold at the same moment ("Port 8787 is already in use")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
-                                  dashboard_address=None) as c:
+                                  dashboard_address=":0") as c:
         yield c
 
 
