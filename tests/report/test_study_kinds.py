@@ -167,3 +167,33 @@ def test_resonances_answer_the_thesis_reference_rows():
     by = {(c.ref_id, c.ours_label): c.ours for c in comps if c.ours is not None}
     assert by[("ch5_bounce_freq", "quarter car, single-point tyre")] == 1.25
     assert by[("ch5_wheel_hop_speed", "quarter car, rigid-ring tyre")] == pytest.approx(crossing_speed_kmh(11.0, 1, 0.3))
+
+
+def test_points_go_out_most_expensive_first_and_come_back_in_grid_order():
+    """RunContext.points with a cost: the executor sees the points longest first (so a study does not end
+    on one long point with the other cores idle), the kind gets its rows in grid order."""
+    from nu_exudyn.studies.kinds.base import RunContext
+    handed = []
+
+    def mapper(fn, grid, jobs=None, label="", progress=None):
+        handed.extend(grid)
+        return [fn(p) for p in grid]
+
+    ctx = RunContext(quick=True, map_points=mapper)
+    grid = [3.0, 40.0, 1.0, 40.0, 7.0]
+    rows = ctx.points(lambda p: {"p": p}, grid, "t", cost=lambda p: p)
+    assert handed == [40.0, 40.0, 7.0, 3.0, 1.0]
+    assert [r["p"] for r in rows] == grid
+
+
+def test_chapter5_cost_puts_the_ring_car_at_walking_speed_first():
+    """The chapter-5 estimate orders the full car's points as their steps do: the ring (a smaller step)
+    above the single point at the same speed, walking speed above the wheel hop, every car point above
+    the in-plane rigs' (the estimate is the rig's step rules, so it follows them)."""
+    from nu_exudyn.params.tyre import load_tyre
+    tyre = load_tyre(STUDIES["ch5-runout"].tyre)
+    cost = lambda *p: chapter5_kind.point_cost(tyre, p)      # noqa: E731
+    ring5, sp5 = cost("full_vehicle", "rigid_ring", "runout", None, 5.0), cost("full_vehicle", "single_point", "runout", None, 5.0)
+    sp80 = cost("full_vehicle", "single_point", "runout", None, 80.0)
+    fa = cost("fixed_axle", "rigid_ring", "runout", None, 5.0)
+    assert ring5 > sp5 > sp80 > 0 and sp5 > fa

@@ -172,6 +172,25 @@ def body_step(tyre, tyre_model: str, speed_kmh: float) -> float:
     return min(MAX_STEP_S, body.stagger_limit_s(speed_kmh / 3.6 / body.law.constants.sigma) / STAGGER_MARGIN)
 
 
+#: for the order in which a study hands out its points only (``RunContext.points``' cost): revolutions a
+#: solved point typically simulates and the CPU of one step of the car (bench/bench_full_vehicle_step.py)
+COST_REVOLUTIONS = 5
+COST_STEP_CPU_S = 8e-4
+
+
+def point_cost_s(tyre, tyre_model: str, speed_kmh: float) -> float:
+    """A rough CPU estimate [s] of one straight-run point (order 1 at the step from the physics): what a
+    study needs to hand out its most expensive points first, not a prediction to report."""
+    from ..models.tyre_body import tyre_body
+    from ..params.tyre import load_tyre
+    V = speed_kmh / 3.6
+    law = tyre_body(tyre_model, load_tyre(tyre)).law
+    period = 2 * math.pi * law.re0_m / V
+    step = car_step(period, 1, highest_mode_hz(tyre, tyre_model), law.constants.sigma / V,
+                    body_step(tyre, tyre_model, speed_kmh))
+    return COST_REVOLUTIONS * period / step * COST_STEP_CPU_S
+
+
 _EQUILIBRIA = {}
 
 

@@ -35,8 +35,19 @@ class RunContext:
     progress: Callable | None = None
     inputs: dict = field(default_factory=dict)
 
-    def points(self, fn, grid, label: str) -> list:
-        return self.map_points(fn, grid, self.jobs, label, self.progress)
+    def points(self, fn, grid, label: str, cost: Callable | None = None) -> list:
+        """``fn`` over ``grid`` through ``map_points``, rows in grid order. ``cost(point)``: an estimate of
+        a point's CPU seconds (for the order only): the points are handed out most expensive first
+        (longest processing time first), so that a study ends on short points and no core idles while
+        one long point (the ring car at walking speed: a minute) finishes alone."""
+        if cost is None or len(grid) < 2:
+            return self.map_points(fn, grid, self.jobs, label, self.progress)
+        order = sorted(range(len(grid)), key=lambda i: -cost(grid[i]))
+        rows = self.map_points(fn, [grid[i] for i in order], self.jobs, label, self.progress)
+        out = [None] * len(grid)
+        for i, row in zip(order, rows):
+            out[i] = row
+        return out
 
 
 class StudyKind:

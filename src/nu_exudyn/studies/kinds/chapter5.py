@@ -49,6 +49,18 @@ def chapter5_point(tyre, point):
     return out
 
 
+#: CPU estimate [s] of a fixed-axle or quarter-car point (for the order of the points only)
+IN_PLANE_POINT_COST_S = 0.5
+
+
+def point_cost(tyre, point) -> float:
+    """Estimated CPU seconds of a chapter-5 point, so that the study hands out the full car's slow points
+    (walking speed, the rigid ring: up to a minute) first and ends on the in-plane rigs' short ones."""
+    from ...rigs.full_vehicle import point_cost_s
+    model, tyre_model, _, _, speed_kmh = point
+    return point_cost_s(tyre, tyre_model, speed_kmh) if model == "full_vehicle" else IN_PLANE_POINT_COST_S
+
+
 def full_vehicle_point(tyre, tyre_model, nonuni, speed_kmh):
     """Straight running of the full car; its status (failed above the car's periodicity tolerance)
     comes with its scalars from the one rule of rigs/steady.point_status, as every rig's."""
@@ -147,7 +159,8 @@ class Chapter5(StudyKind):
 
     def run(self, study, params, ctx):
         grid = self.grid(study, ctx.quick)
-        df = pd.DataFrame(ctx.points(partial(chapter5_point, params), grid, study.name))
+        df = pd.DataFrame(ctx.points(partial(chapter5_point, params), grid, study.name,
+                                     cost=partial(point_cost, params)))
         for i, col in reversed(list(enumerate(POINT_COLUMNS))):
             df.insert(0, col, [p[i] for p in grid])
         if "full_vehicle" in study.models:
