@@ -116,7 +116,11 @@ def cmd_all(args) -> int:
     with _session(args, len(STUDIES)) as (cache, jobs, progress):
         runs = run_studies(list(STUDIES), args.out, args.quick, jobs, cache, args.no_cache, progress)
         paths = write_report(args.out, runs, previous, pdf=not args.no_pdf, meta=_meta(args, jobs))
-    print("report: " + ", ".join(str(p) for k, p in paths.items() if k != "numbers"))
+    shown = ", ".join(str(p) for k, p in paths.items() if k not in ("numbers", "unchanged"))
+    if "unchanged" in paths:
+        print(f"report: unchanged (the results of the report generated {paths['unchanged']}), kept: {shown}")
+    else:
+        print("report: " + shown)
     return EXIT_STUDY_FAILED if any(r.failed for r in runs) else EXIT_OK
 
 

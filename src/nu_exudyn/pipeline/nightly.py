@@ -62,7 +62,8 @@ def nightly(names, out: Path, quick: bool, jobs=None, cache=None, refresh=False,
         failed = [r.study.name for r in runs if r.failed]
         if failed:
             raise StudyFailed(f"every point failed in: {', '.join(failed)}")
-        write_report(tmp, runs, previous, pdf, meta)
+        # a report of the same content as the last one is taken over from it (no new PDF rendering)
+        write_report(tmp, runs, previous, pdf, meta, last=out)
         if (out / "history").is_dir():
             _link_tree(out / "history", tmp / "history")
         entry = tmp / "history" / now.strftime("%Y-%m-%dT%H%M%SZ")

@@ -2,9 +2,11 @@
 inline as PNG, written to OUT/index.html, the same HTML to OUT/report.pdf, and OUT/numbers.json."""
 import base64
 from datetime import datetime, timezone
+import hashlib
 import io
 import json
 from pathlib import Path
+import shutil
 
 import jinja2
 
@@ -155,17 +157,66 @@ def _write_atomic(path: Path, data: bytes):
     tmp.replace(path)
 
 
-def write_report(out: Path, runs, previous: dict | None = None, pdf: bool = True, meta: dict | None = None) -> dict:
-    """OUT/index.html, OUT/report.pdf (same HTML) and OUT/numbers.json; returns their paths."""
+#: what a report says of the run that made it, not of its results: left out of its digest
+RUN_FIELDS = ("wall_s", "cached", "simulated_points")
+
+
+def content_digest(doc: dict) -> str:
+    """The report's content without the run that made it (when it was generated, what moved since the
+    report before, each study's wall time and whether the cache served it): two runs with the same
+    digest show the same results, figures and text."""
+    saved = [(sec["summary"], {k: sec["summary"][k] for k in RUN_FIELDS if k in sec["summary"]})
+             for sec in doc["sections"]]
+    try:
+        for summary, fields in saved:
+            summary.update(dict.fromkeys(fields, 0))
+        html = render_html({**doc, "generated": "", "changes": None, "wall_s": 0.0})
+    finally:
+        for summary, fields in saved:
+            summary.update(fields)
+    return hashlib.sha256(html.encode()).hexdigest()
+
+
+REPORT_FILES = ("index.html", "numbers.json", "report.pdf")
+
+
+def _same_report(last: Path, digest: str, pdf: bool) -> bool:
+    """Does ``last`` hold the complete report (its PDF too if one is asked for) of this digest?"""
+    try:
+        stored = json.loads((last / "numbers.json").read_text()).get("digest")
+    except (OSError, ValueError):
+        return False
+    return stored == digest and (last / "index.html").is_file() and (not pdf or (last / "report.pdf").is_file())
+
+
+def write_report(out: Path, runs, previous: dict | None = None, pdf: bool = True, meta: dict | None = None,
+                 last: Path | None = None) -> dict:
+    """OUT/index.html, OUT/report.pdf (same HTML) and OUT/numbers.json; returns their paths.
+
+    When ``last`` (default OUT: the report there before this run) already holds a report of the same
+    content (:func:`content_digest`), it is kept as it is, PDF included (WeasyPrint takes most of an
+    unchanged rerun), and ``paths["unchanged"]`` is the time that report was generated: its run table
+    stays the one of the run that made it."""
     out = Path(out)
+    last = out if last is None else Path(last)
     doc = build_document(runs, out, previous, meta)
-    html = render_html(doc)
+    digest = content_digest(doc)
     paths = {"html": out / "index.html", "numbers": out / "numbers.json"}
-    _write_atomic(paths["html"], html.encode())
-    _write_atomic(paths["numbers"], (json.dumps({"generated": doc["generated"], "numbers": doc["numbers"]},
-                                                indent=1) + "\n").encode())
+    if pdf:
+        paths["pdf"] = out / "report.pdf"
+    if _same_report(last, digest, pdf):
+        if last.resolve() != out.resolve():
+            for name in REPORT_FILES:
+                if (last / name).is_file():
+                    shutil.copy2(last / name, out / name)
+        paths["unchanged"] = json.loads((last / "numbers.json").read_text()).get("generated", "")
+        return paths
+    html = render_html(doc)
     if pdf:
         from .pdf import html_to_pdf
-        paths["pdf"] = out / "report.pdf"
         _write_atomic(paths["pdf"], html_to_pdf(html, base_url=str(out)))
+    _write_atomic(paths["html"], html.encode())
+    # numbers.json last: its digest vouches for the HTML and PDF beside it
+    _write_atomic(paths["numbers"], (json.dumps({"generated": doc["generated"], "digest": digest,
+                                                 "numbers": doc["numbers"]}, indent=1) + "\n").encode())
     return paths
