@@ -157,3 +157,26 @@ def test_unchanged_rerun_copies_the_figure_and_new_drawing_code_redraws(tmp_path
     monkeypatch.setattr(cache_mod, "report_source_hash", lambda: "other drawing code")
     _run(two_studies, tmp_path)
     assert drawn == two_studies * 2
+
+
+@pytest.mark.parametrize("error, redrawn", [("RuntimeError: not periodic", False), ("timeout: over its limit", True)])
+def test_the_figure_of_a_table_with_failed_points_is_kept_as_the_table_is(tmp_path, two_studies, monkeypatch,
+                                                                          error, redrawn):
+    """A failed point of its own (kept in the cache) keeps the figure too; one the machine failed (rerun
+    next time) has its figure drawn again. The study folder's data.csv is the table either way."""
+    import nu_exudyn.pipeline.runner as runner
+    import nu_exudyn.report.figures as figures
+    real_run, real_fig = runner.run_study, figures.study_figure
+    drawn = []
+
+    def half_failing(study, *a, **kw):
+        df = real_run(study, *a, **kw)
+        df.loc[0, ["status", "error"]] = ["failed", error]
+        return df
+    monkeypatch.setattr(runner, "run_study", half_failing)
+    monkeypatch.setattr(figures, "study_figure", lambda df, study, summary: drawn.append(study.name)
+                        or real_fig(df, study, summary))
+    _run(two_studies[:1], tmp_path)
+    again = _run(two_studies[:1], tmp_path)
+    assert drawn == (["t-bias", "t-bias"] if redrawn else ["t-bias"])
+    assert (tmp_path / "out" / "t-bias" / "data.csv").read_text() == again[0].df.to_csv(index=False)

@@ -117,6 +117,10 @@ class ResultCache:
     def _dir(self, key: str) -> Path:
         return self.root / key[:2] / key
 
+    def table_file(self, key: str) -> Path:
+        """The data.csv of entry ``key`` (checked by :meth:`get` when it served the entry)."""
+        return self._dir(key) / "data.csv"
+
     def get(self, key: str):
         """(table, meta) of a stored, intact entry, or None. A damaged entry (cut, edited, unreadable)
         is removed and said once, so the caller recomputes and stores it afresh."""

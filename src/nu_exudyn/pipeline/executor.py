@@ -59,6 +59,12 @@ def retried(row) -> bool:
             and str(row.get("error", "")).startswith(RETRIED_FAILURES))
 
 
+def any_retried(df) -> bool:
+    """Has a table (status/error columns) a row that :func:`retried` would retry?"""
+    failed = df[df["status"] == "failed"] if "status" in df else df.iloc[:0]
+    return bool(len(failed)) and bool(failed["error"].astype(str).str.startswith(RETRIED_FAILURES).any())
+
+
 def _timeout_row(limit_s: float) -> dict:
     return {"status": "failed",
             "error": f"timeout: the point ran over its {limit_s:g} s wall-clock limit ({TIMEOUT_ENV})"}

@@ -13,7 +13,7 @@ from ..studies import get_study, run_study
 from ..studies.kinds import kind_of
 from ..studies.run import study_summary
 from .cache import ResultCache, cache_key
-from .executor import map_points, retried
+from .executor import any_retried, map_points
 from .point_cache import point_cached, points_of
 
 
@@ -85,7 +85,7 @@ def _table(study, quick, jobs, tyre, cache, refresh, progress, inputs, stats=Non
     if stats is not None:
         stats.update(getattr(mapper, "stats", {}))
     # a table is kept unless a point failed for the machine's reasons (executor.retried): those rerun
-    if cache is not None and not any(retried(r) for r in df.to_dict("records")):
+    if cache is not None and not any_retried(df):
         summary = study_summary(study, df, load_tyre(tyre or study.tyre))
         if stats is not None:
             stats["summary"] = summary
@@ -125,14 +125,19 @@ def simulate(study, quick: bool = False, jobs=None, tyre=None, progress=None, in
 
 def write_study(out: Path, run: StudyRun, cache: ResultCache | None = None) -> Path:
     """OUT/NAME/{data.csv, figure.png, summary.json}, atomically. With ``cache``, the figure of a
-    table without failed points is drawn once per (study key, drawing code) and then copied."""
+    table is drawn once per (study key, drawing code) and then copied, as the table is kept: unless a
+    point failed for the machine's reasons (``executor.retried``, rerun next time); a table the cache
+    served is its entry's data.csv, copied."""
     final = Path(out) / run.study.name
     with atomic_dir(final) as tmp:
-        run.df.to_csv(tmp / "data.csv", index=False)
+        if run.cached and cache is not None and cache.table_file(run.key).is_file():
+            shutil.copyfile(cache.table_file(run.key), tmp / "data.csv")
+        else:
+            run.df.to_csv(tmp / "data.csv", index=False)
         scalars = _scalar_rows(run.df)
         if scalars is not None:
             scalars.to_csv(tmp / "summary.csv", index=False)
-        stored = cache.figure(run.key) if cache is not None and (run.df["status"] != "failed").all() else None
+        stored = cache.figure(run.key) if cache is not None and not any_retried(run.df) else None
         if stored is not None and stored.is_file():
             shutil.copyfile(stored, tmp / "figure.png")
         elif _draw(run, tmp / "figure.png") and stored is not None:
