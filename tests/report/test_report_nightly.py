@@ -41,6 +41,7 @@ def test_history_and_changes_since_last_run(tmp_path, small):
     key = next(k for k in numbers["numbers"] if k.startswith("n-stiffness: Fz_pp_N at speed_kmh=60"))
     true_value = numbers["numbers"][key]
     numbers["numbers"][key] = true_value * 1.1
+    numbers.pop("digest")           # that run's report showed another number: another content
     (out / "numbers.json").write_text(json.dumps(numbers))
     _nightly(small, out, tmp_path / "cache", 2)
     assert sorted(p.name for p in (out / "history").iterdir()) == ["2026-12-01T030000Z", "2026-12-02T030000Z"]
