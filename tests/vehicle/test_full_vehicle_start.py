@@ -19,18 +19,20 @@ TYRE = "radial_vehicle"
 REDUCED = ((20.0, 0.3, 1),)
 SLOW = ((5.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS), (10.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),
         (40.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS))
+#: the rigid ring on the front left (the twin's solution mapped onto its coordinates, no shooting step)
+RING_SLOW = ((20.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS), (150.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS))
 AMPLITUDE_TOL = 0.01
 
 
-def _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch):
+def _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="single_point"):
     """Both starts converge to the 1 % rule; the amplitudes (half peak-to-peak and first harmonic) of
     hub Fz and Fx then agree within 1 %. The twin start needs no more revolutions than the equilibrium's."""
     monkeypatch.setattr(fv, "POLISH_ROUNDS", rounds)
     fv._EQUILIBRIA.clear()
     tyre = load_tyre(TYRE)
     nu = named_nonuniformity("runout", tyre, None)
-    old = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="equilibrium")
-    new = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="twin")
+    old = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="equilibrium", tyre_model=tyre_model)
+    new = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="twin", tyre_model=tyre_model)
     for row in (old, new):
         assert row["converged"] and row["periodicity_error"] <= fv.PERIODIC_TOL
     for col in ("Fz_amp_N", "Fx_amp_N", "Fz_h1_N", "Fx_h1_N"):
@@ -48,6 +50,12 @@ def test_twin_start_reaches_the_equilibrium_starts_amplitudes(speed_kmh, settle_
 @pytest.mark.parametrize("speed_kmh, settle_s, rounds", SLOW)
 def test_twin_start_reaches_the_equilibrium_starts_amplitudes_slow(speed_kmh, settle_s, rounds, monkeypatch):
     _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed_kmh, settle_s, rounds", RING_SLOW)
+def test_ring_twin_start_reaches_the_equilibrium_starts_amplitudes_slow(speed_kmh, settle_s, rounds, monkeypatch):
+    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="rigid_ring")
 
 
 def test_twin_start_meets_the_constraints(monkeypatch):
@@ -163,3 +171,78 @@ def test_equilibrium_key_reads_every_input(tmp_path):
     assert got[1:] == (8.0, 4.0, 1.5) and got[0].tyres == {"fl": (0.1, 0.2)} and got[0].drive is None
     path.write_bytes(path.read_bytes()[:40])          # a cut file
     assert store.load(root, base) is None
+
+
+def test_twin_map_puts_each_twin_coordinate_on_its_own_node():
+    """The ring car (rigid ring on the front left: a ring body and its spin besides) against the twin's
+    single-point car, built independently: every twin coordinate lands on the ring car's node of the
+    same name, and the ring follows its rim. Checked on physical values: the twin car's initial state
+    (every body at its standing position, moving at V) mapped onto the ring car is the ring car's own
+    initial state, but for the ring's static lift; the spins by label (all start at angle 0)."""
+    from nu_exudyn.rigs.full_vehicle_start import TwinMap, _preload, twin_car
+    from nu_exudyn.vehicle.rolling_car import RollingCar
+    tyre = load_tyre(TYRE)
+    twin = twin_car(tyre, "unloaded")
+    ring = RollingCar(case="unloaded", tyre=tyre, preload=_preload("unloaded"), tyre_models={"fl": "rigid_ring"})
+    m = TwinMap(ring, twin)
+    V = 10.0
+    for car in (twin, ring):
+        car._set_initial_state(V)
+    q_twin = np.array(twin.mbs.systemData.GetODE2Coordinates())
+    q_ring = np.array(ring.mbs.systemData.GetODE2Coordinates())
+    assert q_ring.size == q_twin.size + 8           # the ring body (7) and its spin (1)
+    fl = ring.tyres["fl"]
+    ring_z = ring.mbs.GetNodeODE2Index(fl.contact.node) + 2
+    lift = fl.body.static_lift(ring.settled["fl_load_N"])
+    expected = q_ring.copy()
+    expected[ring_z] -= lift
+    np.testing.assert_allclose(m.onto_car(q_twin), expected, atol=1e-12)
+    # the ring node really is at a wheel's place: the front-left wheel's, not another body's
+    wheel = ring.mbs.GetNodeODE2Index(fl.rim.node)
+    np.testing.assert_allclose(q_ring[ring_z - 2:ring_z - 2 + 7] - [0, 0, lift, 0, 0, 0, 0],
+                               q_ring[wheel:wheel + 7], atol=1e-12)
+    labels = m.onto_car(np.arange(q_twin.size))
+    for name, t in ring.tyres.items():
+        spin = twin.mbs.GetNodeODE2Index(twin.tyres[name].spin_node)
+        assert labels[ring.mbs.GetNodeODE2Index(t.rim.spin_node)] == spin
+        assert labels[ring.mbs.GetNodeODE2Index(t.spin_node)] == spin     # the ring spin: its rim's
+    x = np.random.default_rng(1).normal(size=q_twin.size)
+    np.testing.assert_array_equal(m.onto_twin(m.onto_car(x)), x)
+    # the contact-law tyre's deflection carries the same Fx on the ring's residual stiffness
+    assert m.slip_scale[0] == pytest.approx(twin.tyres["fl"].law.constants.CFx / fl.law.constants.CFx)
+    assert m.slip_scale[0] < 0.9 and np.all(m.slip_scale[2:] == 1.0)
+
+
+def test_ring_start_carries_the_steady_hub_force_from_its_first_revolution(monkeypatch):
+    """Rigid ring on the front left, 0.9 mm runout at 20 km/h (order 1 at 2.9 Hz, far below the ring's
+    ~80 Hz): the first revolution from the twin's solution mapped onto the ring car already has the hub
+    Fz and Fx amplitudes (half peak-to-peak) of the single-point twin within 5 % (the ring car's steady
+    state is within 1 % of it there), where the first revolution from the bare equilibrium is off by
+    more than half."""
+    import math
+    from nu_exudyn.rigs.full_vehicle_start import twin_at_speed
+    from nu_exudyn.vehicle.linear_car import OUTPUTS, effect_inputs
+    monkeypatch.setattr(fv, "POLISH_ROUNDS", 1)
+    monkeypatch.setattr(fv, "SHOOTING_STEPS", 0)
+    fv._EQUILIBRIA.clear()
+    tyre = load_tyre(TYRE)
+    nu = named_nonuniformity("runout", tyre, None)
+    speed = 20.0
+    twin, _ = twin_at_speed(tyre, "unloaded", speed)
+    phi = np.linspace(0.0, 2 * math.pi, 721)
+    expected = {}
+    for name in ("Fz", "Fx"):
+        y = sum(np.imag(twin.response(k * twin.Omega0_radps, w)[list(OUTPUTS).index(name)] * np.exp(1j * k * phi))
+                for k, w in effect_inputs(nu, twin.Omega0_radps, twin.r0_m).items())
+        expected[name] = np.ptp(y) / 2
+    first = {}
+    for start in ("equilibrium", "twin"):
+        rig = fv.StraightRunRig(tyre, nu, speed, settle_s=0.3, tyre_model="rigid_ring", start=start)
+        x0, _, Omega = rig.start()
+        T = 2 * math.pi / Omega
+        res = rig.run(T, x0, T)
+        first[start] = {name: np.ptp(res[f"hub_{name}_N"]) / 2 for name in expected}
+    for name in expected:
+        assert first["twin"][name] == pytest.approx(expected[name], rel=0.05), name
+        assert abs(first["equilibrium"][name] / expected[name] - 1.0) > 0.5, name
+    fv._EQUILIBRIA.clear()

@@ -67,7 +67,8 @@ import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
-from .full_vehicle_start import _preload, onto_constraints, periodic_start, shooting_step, twin_applies, twin_at_speed
+from .full_vehicle_start import (TwinMap, _preload, onto_constraints, periodic_start, shooting_step, twin_applies,
+                                 twin_at_speed, twin_car)
 from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
 SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
@@ -104,6 +105,12 @@ STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the stagge
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
 METHODS = ("solve", "settle")
 SHOOTING_STEPS = 1          # twin start: Newton steps of the revolution map with the twin's Jacobian
+BODY_SHOOTING_STEPS = 0     # the same on a car with a tyre body of its own (the rigid ring): none. The twin's
+                            # Jacobian is the single-point car's, and P(z) - z holds the ring car's own
+                            # departure from the twin's periodic state (hub Fx +13 % at 150 km/h), which the
+                            # step takes for a transient: measured (0.9 mm runout) 14 revolutions at 150 km/h
+                            # against 7 without, 4 against 3 at 10 km/h, 4 both at 5 km/h (the costly
+                            # speeds); it saved 1-3 of the short revolutions at 20-80 km/h
 STARTS = ("twin", "equilibrium")   # solve: the twin's periodic solution on the equilibrium, or the equilibrium
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),
@@ -381,16 +388,18 @@ class StraightRunRig:
             twin, N = twin_at_speed(self.tyre, self.case, self.speed_kmh,
                                     equilibrium_parts(self.speed_kmh, self.case, self.tyre, "single_point",
                                                       self.settle_s))
-            state = periodic_start(state, self.car, twin, N, self.car.nonuniformity)
-            if SHOOTING_STEPS:
+            mapping = TwinMap(self.car, twin_car(self.tyre, self.case))
+            state = periodic_start(state, self.car, twin, N, self.car.nonuniformity, mapping)
+            shots = BODY_SHOOTING_STEPS if mapping.bodies else SHOOTING_STEPS
+            if shots:
                 T = 2 * math.pi / Omega
                 T_step = T / significant_order(self.law.nonuniformity)
-                for _ in range(SHOOTING_STEPS):
+                for _ in range(shots):
                     res = self.run(T, state, T_step)
                     self.start_run_s += T
                     self.start_steps += int(res.meta["steps"])
                     state = shooting_step(self.car, twin, N, state, res.meta["final_state"], T,
-                                          self.state_map.layout())
+                                          self.state_map.layout(), mapping)
         return state, 0.0, Omega
 
     def step_for(self, period_s: float) -> float:

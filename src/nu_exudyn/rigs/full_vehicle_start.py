@@ -96,47 +96,186 @@ def twin_at_speed(tyre, case: str, speed_kmh: float, parts: dict = None, cache_d
 
 
 def twin_applies(tyre_model: str) -> bool:
-    """The twin linearises the single-point tyre on the non-uniform corner only."""
-    return tyre_model == "single_point"
+    """The twin linearises the single-point tyre; a tyre body with coordinates of its own (the rigid ring)
+    is put on the twin's solution by :class:`TwinMap` (its coordinates follow its rim's, module docstring)."""
+    from ..models.tyre_body import TYRE_MODELS
+    return tyre_model in TYRE_MODELS
+
+
+@lru_cache(maxsize=4)
+def twin_car(tyre, case: str = "unloaded"):
+    """A rolling car with the twin's coordinates (single-point tyres on every corner, as
+    :class:`~nu_exudyn.vehicle.linear_car.LinearCar` builds it; ~0.2 s, no linearisation), assembled:
+    what :class:`TwinMap` reads the twin's node layout from when the twin's matrices came from disk."""
+    from ..vehicle.rolling_car import RollingCar
+    car = RollingCar(case=case, tyre=tyre, preload=_preload(case))
+    car.mbs.Assemble()
+    return car
+
+
+def node_roles(car) -> dict:
+    """{role: node} of the nodes of ``car`` that carry ODE2 coordinates: a tyre's rim spin
+    ``("rim_spin", corner)``, a tyre body's own nodes ``("body", corner)``, ``("body_spin", corner)``
+    (the contact body and its spin when the contact is not on the rim), every other node by its Exudyn
+    name (the builder's unique body names, which the same car template gives the same bodies)."""
+    mbs = car.mbs
+    mbs.Assemble()
+    tyre_nodes = {}
+    for name, t in car.tyres.items():
+        # int(): Exudyn's NodeIndex does not hash as the int it equals
+        tyre_nodes[int(t.rim.spin_node)] = ("rim_spin", name)
+        if t.contact is not t.rim:
+            tyre_nodes[int(t.contact.node)] = ("body", name)
+            tyre_nodes[int(t.contact.spin_node)] = ("body_spin", name)
+    roles = {}
+    for i in range(mbs.systemData.NumberOfNodes()):
+        fields = mbs.GetNode(i)
+        if not fields["nodeType"].startswith(("RigidBody", "1D")):
+            continue                # ground and data nodes: no ODE2 coordinates
+        role = tyre_nodes.get(i, fields["name"])
+        if role in roles:
+            raise ValueError(f"two nodes of the car share the role {role!r}")
+        roles[role] = i
+    return roles
+
+
+class TwinMap:
+    """The twin's ODE2 coordinates (its car's: single-point tyres) on those of ``car``, node by node.
+
+    A node of ``car`` takes the twin car's node of the same role (:func:`node_roles`); a tyre body's own
+    nodes take their rim's (the ring body the wheel's, its spin the rim spin's): the rigid ring follows the
+    rim far below its in-plane modes (~80 Hz, order 1 at 0.7-21 Hz). :meth:`body_phasors` then puts the
+    body's own in-plane coordinates where its own equations (:meth:`~nu_exudyn.models.tyre_body.TyreBody.
+    matrices`) put them for the rim's motion and the twin's contact force, order by order. A twin node
+    that ``car`` lacks, or a node of ``car`` that has no source, is an error, never a silent zero."""
+
+    def __init__(self, car, twin):
+        self.car = car
+        sys_c, sys_t = car.mbs.systemData, twin.mbs.systemData
+        src, dst = node_roles(twin), node_roles(car)
+        self.n_car, self.n_twin = len(sys_c.GetODE2Coordinates()), len(sys_t.GetODE2Coordinates())
+        missing = set(src) - set(dst)
+        if missing:
+            raise ValueError(f"the car lacks the twin's nodes {sorted(map(str, missing))}")
+        source = np.full(self.n_car, -1)
+        own = np.zeros(self.n_car, bool)
+        for role, node in dst.items():
+            from_role = role
+            if isinstance(role, tuple) and role[0] == "body":
+                from_role = next(r for r, n in dst.items() if n == int(car.tyres[role[1]].rim.node))
+            elif isinstance(role, tuple) and role[0] == "body_spin":
+                from_role = ("rim_spin", role[1])
+            to, fr = list(sys_c.GetNodeLTGODE2(node)), list(sys_t.GetNodeLTGODE2(src[from_role]))
+            if len(to) != len(fr):
+                raise ValueError(f"node {role!r}: {len(to)} coordinates in the car, {len(fr)} in the twin")
+            source[to] = fr
+            own[to] = from_role == role
+        if (source < 0).any():
+            raise ValueError("coordinates of the car without a source in the twin")
+        self.source, self.own = source, own
+        #: per corner with a tyre body of its own: (corner index, body, carrier ODE2 indices (x, z, spin),
+        #: the body's own ODE2 indices (x, z, spin))
+        self.bodies = []
+        names = list(car.tyres)
+        for name, t in car.tyres.items():
+            if t.contact is not t.rim:
+                wheel, body = (list(sys_c.GetNodeLTGODE2(n)) for n in (t.rim.node, t.contact.node))
+                self.bodies.append((names.index(name), t.body,
+                                    (wheel[0], wheel[2], sys_c.GetNodeLTGODE2(t.rim.spin_node)[0]),
+                                    (body[0], body[2], sys_c.GetNodeLTGODE2(t.contact.spin_node)[0])))
+        # the contact-law tyre's state is its deflection u (Fx = CFx u): the same Fx on a tyre body's
+        # residual stiffness is another u; the Magic-Formula states (lagged slips) are the same
+        scale = []
+        for name, t in car.tyres.items():
+            tt = twin.tyres[name]
+            ratio = tt.law.constants.CFx / t.law.constants.CFx if t.longitudinal == "contact_law" else 1.0
+            scale += [ratio, 1.0]
+        self.slip_scale = np.array(scale)
+        self.twin_CFx = np.array([tt.law.constants.CFx for tt in twin.tyres.values()])
+
+    def onto_car(self, x):
+        """A vector of the twin's coordinates on the car's (a body's own nodes: their rim's)."""
+        return np.asarray(x)[..., self.source]
+
+    def onto_twin(self, x):
+        """A vector of the car's coordinates on the twin's: each twin coordinate its own node's."""
+        out = np.zeros(np.shape(x)[:-1] + (self.n_twin,), np.asarray(x).dtype)
+        out[..., self.source[self.own]] = np.asarray(x)[..., self.own]
+        return out
+
+    def body_phasors(self, dq_k, omega, forces):
+        """``dq_k`` (the car's coordinate phasors of one order at angular frequency ``omega``) with each
+        tyre body's own in-plane coordinates (x, z, spin) solved from its own equations,
+        (-omega^2 M_oo + i omega D_oo + K_oo) q_o = F - (K_oc + i omega D_oc) q_c, for its carrier's
+        phasors q_c and the contact force phasors ``forces[corner index]`` = (Fx, Fz, My) (absent: 0)."""
+        out = np.array(dq_k, complex)
+        for k_tyre, body, carrier, own in self.bodies:
+            M, K, D = body.matrices()
+            c, o = slice(0, 3), slice(3, M.shape[0])
+            Z = -omega ** 2 * M + 1j * omega * D + K
+            F = np.zeros(M.shape[0] - 3, complex)
+            F[[s - 3 for s in body.contact_slots]] = forces.get(k_tyre, (0.0, 0.0, 0.0))
+            out[list(own)] = np.linalg.solve(Z[o, o], F - Z[o, c] @ out[list(carrier)])
+        return out
 
 
 def state_phasors(twin, nonuniformity) -> dict:
-    """{order: (eta_k, s_k)} of the twin at its speed, every effect through its own inputs, summed."""
+    """{order: (eta_k, s_k, w_k)} of the twin at its speed, every effect through its own inputs, summed."""
     out = {}
     for effect in nonuniformity.effects:
         for k, w in effect_inputs(effect, twin.Omega0_radps, twin.r0_m).items():
             eta, s = twin.state_response(k * twin.Omega0_radps, w)
-            e0, s0 = out.get(k, (0j, 0j))
-            out[k] = (e0 + eta, s0 + s)
+            e0, s0, w0 = out.get(k, (0j, 0j, 0j))
+            out[k] = (e0 + eta, s0 + s, w0 + w)
     return out
 
 
-def periodic_offsets(twin, N: np.ndarray, nonuniformity, phi: float):
-    """(dq, dq', ds) of the twin's periodic response at wheel angle ``phi`` [rad] (module docstring)."""
-    r, m = twin.Kn.shape[0], twin.Ss.shape[0]
-    eta, eta_t, s = np.zeros(r), np.zeros(r), np.zeros(m)
-    for k, (ek, sk) in state_phasors(twin, nonuniformity).items():
+def periodic_offsets(twin, N: np.ndarray, nonuniformity, phi: float, mapping: "TwinMap" = None, corner: int = 0):
+    """(dq, dq', ds) of the twin's periodic response at wheel angle ``phi`` [rad] (module docstring), in
+    the twin's coordinates, or with ``mapping`` in its car's (``corner``: the non-uniform tyre's index,
+    whose contact force the twin outputs and a tyre body of its own carries)."""
+    from ..vehicle.linear_car import OUTPUTS
+    n = N.shape[1] if mapping is None else mapping.n_car
+    m = twin.Ss.shape[0]
+    q, q_t, s = np.zeros(n), np.zeros(n), np.zeros(m)
+    contact_Fz = list(OUTPUTS).index("contact_Fz")
+    for k, (ek, sk, wk) in state_phasors(twin, nonuniformity).items():
+        omega = k * twin.Omega0_radps
+        dq_k = N.T @ ek
+        if mapping is not None:
+            dq_k = mapping.onto_car(dq_k)
+            if mapping.bodies:
+                # the contact force (eq. 4.6 Fx = CFx u, the twin's contact Fz, eq. 4.11 My = -r Fx - Fz
+                # drc/dphi) plus the body load, which acts on the body that carries the tread
+                Fx = mapping.twin_CFx[corner] * sk[2 * corner] + wk[4]
+                Fz = ((twin.Yq + 1j * omega * twin.Yv - omega ** 2 * twin.Ya) @ ek + twin.Ys @ sk
+                      + twin.Yw @ wk)[contact_Fz] + wk[5]
+                My = -twin.r0_m * (Fx - wk[4]) - twin.static_Fz_N * wk[1] + wk[6]
+                dq_k = mapping.body_phasors(dq_k, omega, {corner: (Fx, Fz, My)})
+            sk = sk * mapping.slip_scale
         turn = np.exp(1j * k * phi)
-        eta += np.imag(ek * turn)
-        eta_t += np.imag(1j * k * twin.Omega0_radps * ek * turn)
+        q += np.imag(dq_k * turn)
+        q_t += np.imag(1j * omega * dq_k * turn)
         s += np.imag(sk * turn)
-    return N.T @ eta, N.T @ eta_t, s
+    return q, q_t, s
 
 
-def periodic_start(state, car, twin, N: np.ndarray, nonuniformity):
+def periodic_start(state, car, twin, N: np.ndarray, nonuniformity, mapping: "TwinMap" = None):
     """``state`` (the uniform car's rolling equilibrium, a :class:`CarState` of ``car``) with the twin's
     periodic response at the start's wheel angle added (module docstring). ``twin``, ``N``: the twin at
-    the speed and its constraint nullspace (:func:`twin_at_speed`) of the same tyre set and load case."""
+    the speed and its constraint nullspace (:func:`twin_at_speed`) of the same tyre set and load case;
+    ``mapping``: the twin's coordinates on the car's (None: :class:`TwinMap` from :func:`twin_car`)."""
+    if mapping is None:
+        mapping = TwinMap(car, twin_car(car.tyre, car.case))
     q = np.array(state.system[0], float)
     v = np.array(state.system[1], float)
-    if q.size != N.shape[1] or 2 * len(state.tyres) != twin.Ss.shape[0]:
+    if q.size != mapping.n_car or mapping.n_twin != N.shape[1] or 2 * len(state.tyres) != twin.Ss.shape[0]:
         raise ValueError("the twin's car has other coordinates than the car it should start")
     tyre = car.tyres[car.nonuniform_corner]
-    car.mbs.Assemble()          # the ODE2 index map exists once the system is assembled
     phi = float(q[car.mbs.GetNodeODE2Index(tyre.spin_node)])
     if not math.isclose(twin.Omega0_radps, float(v[car.mbs.GetNodeODE2Index(tyre.spin_node)]), rel_tol=0.05):
         raise ValueError("the twin's wheel speed is not the equilibrium's")
-    dq, dv, ds = periodic_offsets(twin, N, nonuniformity, phi)
+    dq, dv, ds = periodic_offsets(twin, N, nonuniformity, phi, mapping, list(car.tyres).index(car.nonuniform_corner))
     tyres = {}
     for i, (name, s) in enumerate(state.tyres.items()):
         tyres[name] = tuple(float(x) + float(d) for x, d in zip(s, ds[2 * i:2 * i + 2]))
@@ -193,14 +332,18 @@ def monodromy(twin, T: float) -> np.ndarray:
     return expm(twin.state_matrix() * T)
 
 
-def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout):
+def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout, mapping: TwinMap = None):
     """One Newton step of the revolution map P with the twin's Jacobian (issue 15 item 1's "then
     shooting"): ``after`` = P(``before``) one period T later; d = P(z) - z in the twin's coordinates
     (eta = N dq with the travel along x and the spin angles removed, eta' = N dq', the slip states;
     ``layout``: ``CarStateMap``'s (body x/y, chassis x/y, spin) ODE2 indices); the fixed point
     z* = z + (I - Phi)^-1 d, applied to ``after`` as after + Phi (I - Phi)^-1 d. Phi's unit multipliers
     (the cyclic coordinates: travel, heading, spin angles) are left out; the slip states and the cruise
-    integrator (not in the twin) are left as they are. Returns the state projected onto the constraints."""
+    integrator (not in the twin) are left as they are. ``mapping``: the twin's coordinates on the car's
+    (:class:`TwinMap`; None: the car has the twin's): d is read from each twin node's own node, and a tyre
+    body's own coordinates take their rim's correction. Returns the state projected onto the constraints."""
+    if mapping is None:
+        mapping = TwinMap(car, twin_car(car.tyre, car.case))
     q0, q1 = (np.array(s.system[0], float) for s in (before, after))
     v0, v1 = (np.array(s.system[1], float) for s in (before, after))
     xy, chassis, spin = layout
@@ -208,7 +351,7 @@ def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout):
     dq[xy[:, 0]] -= dq[chassis[0]]          # every body's x by the chassis's travel
     dq[spin] = 0.0                          # cyclic: the map does not depend on them
     ds = np.concatenate([np.subtract(after.tyres[n], before.tyres[n]) for n in after.tyres])
-    d = np.concatenate([N @ dq, N @ (v1 - v0), ds])
+    d = np.concatenate([N @ mapping.onto_twin(dq), N @ mapping.onto_twin(v1 - v0), ds / mapping.slip_scale])
     with threadpool_limits(limits=1):       # a 50 x 50 SVD: threaded, it spun on busy cores (see onto_constraints)
         Phi = monodromy(twin, T)
         I = np.eye(Phi.shape[0])
@@ -218,7 +361,7 @@ def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout):
     keep = sv > UNIT_MULTIPLIER
     delta = Phi @ (Vt[keep].T @ ((U[:, keep].T @ d) / sv[keep]))
     r = N.shape[0]
-    q, v = q1 + N.T @ delta[:r], v1 + N.T @ delta[r:2 * r]
+    q, v = q1 + mapping.onto_car(N.T @ delta[:r]), v1 + mapping.onto_car(N.T @ delta[r:2 * r])
     # the slip states are left as the run ended them: they follow the wheel within sigma / V, and the
     # car's staggered slip update is not the twin's continuous one at low speed (correcting them, the
     # first check after the step at 10 km/h missed by 3.4 % on hub Fx; left alone, 1.2 %)
