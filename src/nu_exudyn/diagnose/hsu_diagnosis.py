@@ -180,7 +180,7 @@ def _text(s: dict) -> str:
                       if "max_relative_difference" in c else f" ({c.get('reason', '')})."))
     car = s["prediction"].get("car", {})
     if car.get("status") == "ok" and RING in {c for part in s["cause"].split("+") for c in part.split("|")}:
-        # the car twin linearises the single-point tyre only (rigs.full_vehicle_start.twin_applies)
+        # the car twin linearises the single-point tyre only (vehicle.linear_car.LinearCar)
         words.append("The full car's prediction at customer speed takes the single-point tyre (the car twin has "
                      "no ring): " + ("it carries the amplitudes fitted on the ring, not the ring's frequencies."
                                      if s["extended"]["body"] == RING else "it is the chosen single-point model's."))

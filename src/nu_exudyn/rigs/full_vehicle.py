@@ -23,9 +23,16 @@ the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other 
    linear car's order response at the start's wheel angle laid onto that equilibrium and projected onto
    the constraints, then one Newton (shooting) step of the revolution map with the twin's monodromy
    matrix as its Jacobian (:data:`SHOOTING_STEPS`; the revolution it costs is counted in the point's
-   ``simulated_s``). What is left is the twin's error (nonlinearity, the cruise loop it lacks); a tyre
-   body the twin does not linearise (the rigid ring) starts from the equilibrium (``start=
-   "equilibrium"``, the earlier start, kept for comparison);
+   ``simulated_s``). What is left is the twin's error (nonlinearity, the cruise loop it lacks). The twin
+   linearises the single-point tyre; a car with the rigid ring on the front left starts from the same
+   twin's solution mapped onto its coordinates node by node (``full_vehicle_start.TwinMap``: the ring
+   follows the rim, far below its ~80 Hz modes, deflected by the twin's contact force), without the
+   shooting step (:data:`BODY_SHOOTING_STEPS`). Measured on the ring car (0.9 mm runout; revolutions /
+   simulated s / CPU s, equilibrium start against the ring's twin start; amplitudes within 0.9 %, mostly
+   0.3 %): 5 km/h 9 / 12.7 / 64 against 4 / 5.6 / 27, 10 km/h 5 / 3.5 / 13 against 3 / 2.1 / 9,
+   20 km/h 7 / 2.5 / 7.3 against 5 / 1.8 / 6.3, 30 km/h 8 against 7, 50 and 80 km/h 7 both, 150 km/h 9
+   against 7; stiffness variation at 20 km/h 7 against 5, the 'peak' profile at 20 and 80 km/h 4 and 5
+   against 4 and 4. ``start="equilibrium"`` (the earlier start) is kept for comparison;
 3. :func:`~.steady.steady_point` in solve mode runs one revolution at a time (the car can continue a
    run), applies the rule to the last two revolutions, and every few revolutions that miss it jumps the
    state by reduced-rank extrapolation of the revolution map (:class:`CarStateMap`: the ODE2 coordinates

@@ -14,10 +14,23 @@ rolling_equilibrium`), so the start carries the equilibrium's mean state (its cr
 offsets, the Magic-Formula tyres' offsets) and the twin's periodic part on top: what is left to decay is
 the twin's error (nonlinearity, the cruise loop it lacks), not the whole response.
 
-The twin's coordinates are the rolling car's: :class:`~nu_exudyn.vehicle.linear_car.LinearCar` builds the
-same :class:`~nu_exudyn.vehicle.rolling_car.RollingCar` (single-point tyres on every corner), so its ODE2
-vector and tyre order are those of the nonlinear car; a car with another tyre body on the non-uniform
-corner (the rigid ring) has other coordinates and keeps the equilibrium start (:func:`twin_applies`).
+The twin's coordinates are those of the rolling car with single-point tyres on every corner (what
+:class:`~nu_exudyn.vehicle.linear_car.LinearCar` builds; :func:`twin_car`). A car with a tyre body of its
+own (the rigid ring on the non-uniform corner: a ring body and a spin ``Node1D`` besides, see
+``RigidRing.attach``) has more; :class:`TwinMap` puts the twin's on them node by node (:func:`node_roles`:
+the bodies by their names, the spins by corner; a node without its counterpart is an error, not an index
+shift): every node takes the twin car's node of the same role, the ring body its wheel's motion and the
+ring spin the rim spin's, and then the ring's own in-plane coordinates (x, z, spin) are solved order by
+order from its own equations (``TyreBody.matrices``) under the rim's phasors and the twin's contact-force
+phasor (Fx = CFx u, the twin's contact Fz, My = -r Fx - Fz drc/dphi): at the chapter-5 order-1
+frequencies (0.7-21 Hz) far below the ring's ~80 Hz modes this is the sidewalls' quasi-static deflection
+F / k on top of the rim's motion. The contact-law tyre's state u (Fx = CFx u) is rescaled to the ring's
+residual stiffness (the same Fx: u CFx / Cx_res, 0.59), the Magic-Formula states are the same. Measured
+(0.9 mm runout, ring on the front left): the first revolution's hub Fz is within 3 % of the steady one at
+20 km/h (37.9 N against 39.0 N; Fx 8.1 N against 7.9 N), where the bare equilibrium's is 88 N (Fx 14 N);
+at 150 km/h, where the ring car's steady Fz and Fx are 11 % and 13 % above the single-point twin's, its
+first revolution is within 0.3 % on Fz and 9 % on Fx. The points then take 3-7 revolutions against 5-9
+(the table in :mod:`.full_vehicle`), the amplitudes within 1 % of the equilibrium start's.
 The start is then put back on the constraints (:func:`onto_constraints`): q_eq + N^T eta meets them to
 first order only, and the index-3 integrator closes the second-order rest (~1e-6 m for 1 mm of runout) in
 its first step, a jolt of ~800 N of hub Fx ringing at the step frequency that spoilt the first
@@ -28,6 +41,11 @@ revolution map with the twin's monodromy matrix (:func:`monodromy`) as its Jacob
 runout: at 80 km/h the first check after it passes (4 revolutions in all, against 7-8 from the bare
 equilibrium); at 10 km/h the first check misses on hub Fx (1.2 %, orders 2-3 and the wheel-hop band:
 the nonlinear car's own content), so the point takes 4 revolutions there too (5 from the equilibrium).
+On the ring car the step is not taken (``full_vehicle.BODY_SHOOTING_STEPS``): its Jacobian is the
+single-point car's, and the difference P(z) - z there is mostly the ring car's own departure from the
+twin's periodic state (hub Fx +13 % at 150 km/h), which the step takes for a transient: measured with
+it, 14 revolutions at 150 km/h (7 without), 4 at 10 km/h (3 without), 4 at 5 km/h (4 without); it saved
+1-3 of the short revolutions at 20-80 km/h, which cost little.
 """
 from dataclasses import replace
 from functools import lru_cache
