@@ -223,7 +223,7 @@ def test_ring_start_carries_the_steady_hub_force_from_its_first_revolution(monke
     from nu_exudyn.rigs.full_vehicle_start import twin_at_speed
     from nu_exudyn.vehicle.linear_car import OUTPUTS, effect_inputs
     monkeypatch.setattr(fv, "POLISH_ROUNDS", 1)
-    monkeypatch.setattr(fv, "SHOOTING_STEPS", 0)
+    monkeypatch.setattr(fv, "BODY_SHOOTING_STEPS", 0)      # the start itself, not a shot from it
     fv._EQUILIBRIA.clear()
     tyre = load_tyre(TYRE)
     nu = named_nonuniformity("runout", tyre, None)
