@@ -19,8 +19,10 @@ TYRE = "radial_vehicle"
 REDUCED = ((20.0, 0.3, 1),)
 SLOW = ((5.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS), (10.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),
         (40.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS))
-#: the rigid ring on the front left (the twin's solution mapped onto its coordinates, no shooting step)
-RING_SLOW = ((20.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS), (150.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS))
+#: the rigid ring on the front left (the twin's solution mapped onto its coordinates, no shooting step):
+#: reduced, the top speed (short revolutions; the ring car's Fx 13 % above the twin's there); slow, 20 km/h
+RING_REDUCED = ((150.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),)
+RING_SLOW = ((20.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),)
 AMPLITUDE_TOL = 0.01
 
 
@@ -50,6 +52,11 @@ def test_twin_start_reaches_the_equilibrium_starts_amplitudes(speed_kmh, settle_
 @pytest.mark.parametrize("speed_kmh, settle_s, rounds", SLOW)
 def test_twin_start_reaches_the_equilibrium_starts_amplitudes_slow(speed_kmh, settle_s, rounds, monkeypatch):
     _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch)
+
+
+@pytest.mark.parametrize("speed_kmh, settle_s, rounds", RING_REDUCED)
+def test_ring_twin_start_reaches_the_equilibrium_starts_amplitudes(speed_kmh, settle_s, rounds, monkeypatch):
+    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="rigid_ring")
 
 
 @pytest.mark.slow
