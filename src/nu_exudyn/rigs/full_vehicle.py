@@ -28,11 +28,13 @@ the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other 
    twin's solution mapped onto its coordinates node by node (``full_vehicle_start.TwinMap``: the ring
    follows the rim, far below its ~80 Hz modes, deflected by the twin's contact force), without the
    shooting step (:data:`BODY_SHOOTING_STEPS`). Measured on the ring car (0.9 mm runout; revolutions /
-   simulated s / CPU s, equilibrium start against the ring's twin start; amplitudes within 0.9 %, mostly
-   0.3 %): 5 km/h 9 / 12.7 / 64 against 4 / 5.6 / 27, 10 km/h 5 / 3.5 / 13 against 3 / 2.1 / 9,
+   simulated s / CPU s, equilibrium start against the ring's twin start; amplitudes within 0.92 %, mostly
+   0.3 %): 2 km/h 4 / 14.1 / 69 against 3 / 10.6 / 58, 5 km/h 9 / 12.7 / 64 against 4 / 5.6 / 27,
+   8 km/h 8 / 7.0 / 30 against 3 / 2.6 / 12, 10 km/h 5 / 3.5 / 13 against 3 / 2.1 / 9,
    20 km/h 7 / 2.5 / 7.3 against 5 / 1.8 / 6.3, 30 km/h 8 against 7, 50 and 80 km/h 7 both, 150 km/h 9
    against 7; stiffness variation at 20 km/h 7 against 5, the 'peak' profile at 20 and 80 km/h 4 and 5
-   against 4 and 4. ``start="equilibrium"`` (the earlier start) is kept for comparison;
+   against 4 and 4 (CPU over these nine runout speeds 192 s against 121 s). ``start="equilibrium"`` (the
+   earlier start) is kept for comparison;
 3. :func:`~.steady.steady_point` in solve mode runs one revolution at a time (the car can continue a
    run), applies the rule to the last two revolutions, and every few revolutions that miss it jumps the
    state by reduced-rank extrapolation of the revolution map (:class:`CarStateMap`: the ODE2 coordinates
@@ -116,8 +118,9 @@ BODY_SHOOTING_STEPS = 0     # the same on a car with a tyre body of its own (the
                             # Jacobian is the single-point car's, and P(z) - z holds the ring car's own
                             # departure from the twin's periodic state (hub Fx +13 % at 150 km/h), which the
                             # step takes for a transient: measured (0.9 mm runout) 14 revolutions at 150 km/h
-                            # against 7 without, 4 against 3 at 10 km/h, 4 both at 5 km/h (the costly
-                            # speeds); it saved 1-3 of the short revolutions at 20-80 km/h
+                            # against 7 without, 4 against 3 at 2, 8 and 10 km/h, 4 both at 5 km/h (the
+                            # costly speeds: 152 s of CPU over nine speeds against 121 s); it saved 1-3 of
+                            # the short revolutions at 20-80 km/h
 STARTS = ("twin", "equilibrium")   # solve: the twin's periodic solution on the equilibrium, or the equilibrium
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),

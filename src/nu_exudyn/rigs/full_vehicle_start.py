@@ -44,8 +44,9 @@ the nonlinear car's own content), so the point takes 4 revolutions there too (5 
 On the ring car the step is not taken (``full_vehicle.BODY_SHOOTING_STEPS``): its Jacobian is the
 single-point car's, and the difference P(z) - z there is mostly the ring car's own departure from the
 twin's periodic state (hub Fx +13 % at 150 km/h), which the step takes for a transient: measured with
-it, 14 revolutions at 150 km/h (7 without), 4 at 10 km/h (3 without), 4 at 5 km/h (4 without); it saved
-1-3 of the short revolutions at 20-80 km/h, which cost little.
+it, 14 revolutions at 150 km/h (7 without), 4 at 2, 8 and 10 km/h (3 without), 4 at 5 km/h (4 without);
+it saved 1-3 of the short revolutions at 20-80 km/h, which cost little (CPU over the nine speeds 2-150
+km/h: 152 s with the step, 121 s without, 192 s from the equilibrium).
 """
 from dataclasses import replace
 from functools import lru_cache
