@@ -32,9 +32,9 @@ the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other 
    0.3 %): 2 km/h 4 / 14.1 / 69 against 3 / 10.6 / 58, 5 km/h 9 / 12.7 / 64 against 4 / 5.6 / 27,
    8 km/h 8 / 7.0 / 30 against 3 / 2.6 / 12, 10 km/h 5 / 3.5 / 13 against 3 / 2.1 / 9,
    20 km/h 7 / 2.5 / 7.3 against 5 / 1.8 / 6.3, 30 km/h 8 against 7, 50 and 80 km/h 7 both, 150 km/h 9
-   against 7; stiffness variation at 20 and 80 km/h 7 and 8 against 5 and 7, the 'peak' profile at 20 and 80 km/h 4 and 5
-   against 4 and 4 (CPU over these nine runout speeds 192 s against 121 s). ``start="equilibrium"`` (the
-   earlier start) is kept for comparison;
+   against 7; stiffness variation at 20 and 80 km/h 7 and 8 against 5 and 7, the 'peak' profile at 20
+   and 80 km/h 4 and 5 against 4 and 4 (CPU over these nine runout speeds 192 s against 121 s).
+   ``start="equilibrium"`` (the earlier start) is kept for comparison;
 3. :func:`~.steady.steady_point` in solve mode runs one revolution at a time (the car can continue a
    run), applies the rule to the last two revolutions, and every few revolutions that miss it jumps the
    state by reduced-rank extrapolation of the revolution map (:class:`CarStateMap`: the ODE2 coordinates
