@@ -23,9 +23,18 @@ the peak-to-peak of the wheel-periodic part (as the chapter-5 rows of the other 
    linear car's order response at the start's wheel angle laid onto that equilibrium and projected onto
    the constraints, then one Newton (shooting) step of the revolution map with the twin's monodromy
    matrix as its Jacobian (:data:`SHOOTING_STEPS`; the revolution it costs is counted in the point's
-   ``simulated_s``). What is left is the twin's error (nonlinearity, the cruise loop it lacks); a tyre
-   body the twin does not linearise (the rigid ring) starts from the equilibrium (``start=
-   "equilibrium"``, the earlier start, kept for comparison);
+   ``simulated_s``). What is left is the twin's error (nonlinearity, the cruise loop it lacks). The twin
+   linearises the single-point tyre; a car with the rigid ring on the front left starts from the same
+   twin's solution mapped onto its coordinates node by node (``full_vehicle_start.TwinMap``: the ring
+   follows the rim, far below its ~80 Hz modes, deflected by the twin's contact force), without the
+   shooting step (:data:`BODY_SHOOTING_STEPS`). Measured on the ring car (0.9 mm runout; revolutions /
+   simulated s / CPU s, equilibrium start against the ring's twin start; amplitudes within 0.92 %, mostly
+   0.3 %): 2 km/h 4 / 14.1 / 69 against 3 / 10.6 / 58, 5 km/h 9 / 12.7 / 64 against 4 / 5.6 / 27,
+   8 km/h 8 / 7.0 / 30 against 3 / 2.6 / 12, 10 km/h 5 / 3.5 / 13 against 3 / 2.1 / 9,
+   20 km/h 7 / 2.5 / 7.3 against 5 / 1.8 / 6.3, 30 km/h 8 against 7, 50 and 80 km/h 7 both, 150 km/h 9
+   against 7; stiffness variation at 20 and 80 km/h 7 and 8 against 5 and 7, the 'peak' profile at 20
+   and 80 km/h 4 and 5 against 4 and 4 (CPU over these nine runout speeds 192 s against 121 s).
+   ``start="equilibrium"`` (the earlier start) is kept for comparison;
 3. :func:`~.steady.steady_point` in solve mode runs one revolution at a time (the car can continue a
    run), applies the rule to the last two revolutions, and every few revolutions that miss it jumps the
    state by reduced-rank extrapolation of the revolution map (:class:`CarStateMap`: the ODE2 coordinates
@@ -67,7 +76,8 @@ import numpy as np
 
 from ..analysis.periodic import periodicity_error
 from ..results import Result
-from .full_vehicle_start import _preload, onto_constraints, periodic_start, shooting_step, twin_applies, twin_at_speed
+from .full_vehicle_start import (TwinMap, _preload, onto_constraints, periodic_start, shooting_step, twin_applies,
+                                 twin_at_speed, twin_car)
 from .steady import ORDERS, Periodicity, rre, significant_order, steady_point
 
 SETTLE_S = 4.0              # method="settle": settling from the standstill car set to the speed
@@ -104,6 +114,13 @@ STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the stagge
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
 METHODS = ("solve", "settle")
 SHOOTING_STEPS = 1          # twin start: Newton steps of the revolution map with the twin's Jacobian
+BODY_SHOOTING_STEPS = 0     # the same on a car with a tyre body of its own (the rigid ring): none. The twin's
+                            # Jacobian is the single-point car's, and P(z) - z holds the ring car's own
+                            # departure from the twin's periodic state (hub Fx +13 % at 150 km/h), which the
+                            # step takes for a transient: measured (0.9 mm runout) 14 revolutions at 150 km/h
+                            # against 7 without, 4 against 3 at 2, 8 and 10 km/h, 4 both at 5 km/h (the
+                            # costly speeds: 152 s of CPU over nine speeds against 121 s); it saved 1-3 of
+                            # the short revolutions at 20-80 km/h
 STARTS = ("twin", "equilibrium")   # solve: the twin's periodic solution on the equilibrium, or the equilibrium
 #: channel of the RollingCar Result -> column stem and unit of the study
 CHANNELS = {"hub_Fx_N": ("Fx", "N"), "hub_Fz_N": ("Fz", "N"), "hub_Fy_N": ("Fy", "N"),
@@ -400,16 +417,18 @@ class StraightRunRig:
             twin, N = twin_at_speed(self.tyre, self.case, self.speed_kmh,
                                     equilibrium_parts(self.speed_kmh, self.case, self.tyre, "single_point",
                                                       self.settle_s))
-            state = periodic_start(state, self.car, twin, N, self.car.nonuniformity)
-            if SHOOTING_STEPS:
+            mapping = TwinMap(self.car, twin_car(self.tyre, self.case))
+            state = periodic_start(state, self.car, twin, N, self.car.nonuniformity, mapping)
+            shots = BODY_SHOOTING_STEPS if mapping.bodies else SHOOTING_STEPS
+            if shots:
                 T = 2 * math.pi / Omega
                 T_step = T / significant_order(self.law.nonuniformity)
-                for _ in range(SHOOTING_STEPS):
+                for _ in range(shots):
                     res = self.run(T, state, T_step)
                     self.start_run_s += T
                     self.start_steps += int(res.meta["steps"])
                     state = shooting_step(self.car, twin, N, state, res.meta["final_state"], T,
-                                          self.state_map.layout())
+                                          self.state_map.layout(), mapping)
         return state, 0.0, Omega
 
     def step_for(self, period_s: float) -> float:
