@@ -1,6 +1,5 @@
 """Driver input signals and manoeuvre files: values against closed forms, strict file errors."""
 import math
-import tomllib
 
 import numpy as np
 import pytest
@@ -8,7 +7,6 @@ import pytest
 from nu_exudyn.driver import (BandLimitedRandom, Constant, DriverInputs, Ramp, Sine, Step, Sum, Tabulated,
                               load_manoeuvre, manoeuvre_from_dict, manoeuvre_names)
 from nu_exudyn.errors import InputError
-from nu_exudyn.paths import vehicle_dir
 
 
 def _scalar_matches_sample(sig, t):
@@ -128,9 +126,7 @@ def test_manoeuvre_units_are_converted():
     rnd = load_manoeuvre("iso7401-random-steer")
     assert rnd.speed_mps == pytest.approx(100.0 / 3.6)
     assert isinstance(rnd.inputs.steering_wheel_rad, BandLimitedRandom)
-    raw = tomllib.loads((vehicle_dir() / "manoeuvres" / "iso7401-random-steer.toml").read_text())
-    assert raw["steering_wheel"]["unit"] == "deg"
-    assert rnd.inputs.steering_wheel_rad.peak == pytest.approx(math.radians(raw["steering_wheel"]["peak"]))
+    assert rnd.inputs.steering_wheel_rad.peak == pytest.approx(math.radians(35.0))
     bit = load_manoeuvre("iso7975-brake-in-turn")
     assert bit.speeds_mps() == pytest.approx((20.0,)) and bit.condition("event_s") == 8.0
     wind = load_manoeuvre("iso12021-crosswind")
