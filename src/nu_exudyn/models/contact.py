@@ -67,6 +67,12 @@ def effective_radius_uniform(c: ContactConstants, rho: float) -> float:
     return c.re0 - c.eta * (rho - c.rho0)
 
 
+def rolling_radius(c: ContactConstants, rc: float, dre: float, rho: float) -> float:
+    """re [m] at runout rc, effective-radius variation dre and contact deflection rho (eq. 4.19 with the
+    non-uniformity): Vsx = V - Omega re, so d(-Vsx)/dOmega = re."""
+    return effective_radius_uniform(c, rho * c.rho_to_total) + rc + dre
+
+
 def radial_force(cfz: float, rho: float) -> float:
     """Fz [N] at radial deflection rho (eqs. 4.3, 4.12: no force off the road)."""
     return cfz * rho if rho > 0.0 else 0.0
@@ -84,7 +90,7 @@ def contact_core(c: ContactConstants, rc: float, drc: float, cfz: float, dre: fl
         # off the road: no force, the tread deflection relaxes freely
         return 0.0, 0.0, -abs(V) * u / c.sigma, 0.0
     Fz = radial_force(cfz, rho)
-    re = effective_radius_uniform(c, rho * c.rho_to_total) + rc + dre
+    re = rolling_radius(c, rc, dre, rho)
     vsx = V - Omega * re
     dudt = -vsx - abs(V) * u / c.sigma
     Fx = c.CFx * u

@@ -54,11 +54,13 @@ import math
 
 import exudyn as exu
 from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition,
-                                  Node1D, ObjectConnectorCartesianSpringDamper, ObjectRotationalMass1D,
+                                  Node1D, NodePointGround, ObjectConnectorCartesianSpringDamper,
+                                  ObjectConnectorCoordinateSpringDamper, ObjectRotationalMass1D,
                                   VObjectConnectorCartesianSpringDamper as VCartesian,
+                                  VObjectConnectorCoordinateSpringDamper as VCoordinate,
                                   VObjectRotationalMass1D as VRotor)
 
-from ..models.contact import contact_core
+from ..models.contact import contact_core, rolling_radius
 from ..models.lateral_contact import LateralLaw
 from ..models.magic_formula import MagicFormulaTyre
 from ..models.tyre_body import TyreBody, WheelCarrier
@@ -83,6 +85,10 @@ STANDSTILL_SPEED_MPS = 1.0
 #: ASSUMED slip speed [m/s] over which the standstill friction rises to mu Fz (regularised Coulomb
 #: friction: a car held by it creeps at most this fast under a push of its full friction)
 STANDSTILL_CREEP_MPS = 0.01
+
+#: kappa' step [-] of the Magic Formula's slope dFx/dkappa' (one extra evaluation a step; the slip of
+#: straight running is ~1e-3, the force peak's ~0.1)
+_SLOPE_STEP = 1e-5
 
 _POS, _VEL = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity
 _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
@@ -132,12 +138,18 @@ def brake_torque(capacity_Nm, rel_spin_radps, hold_Nm, stick_spin_radps=BRAKE_ST
     return -cap * math.tanh(rel_spin_radps / BRAKE_SPIN_SCALE_RADPS)
 
 
+def _lag_gain(decay, h):
+    """d x(h) / d target_rate of the exact step of dx/dt = target_rate - decay x over h: (1 - e^(-decay h)) / decay."""
+    if decay * h < 1e-9:
+        return h
+    return -math.expm1(-decay * h) / decay
+
+
 def _lag_step(x, target_rate, decay, h):
     """Exact step of dx/dt = target_rate - decay x over h with frozen inputs (decay >= 0)."""
     if decay * h < 1e-9:
         return x + target_rate * h
-    e = math.exp(-decay * h)
-    return x * e + target_rate / decay * (1.0 - e)
+    return x * math.exp(-decay * h) + target_rate * _lag_gain(decay, h)
 
 
 def mounting(corner: str):
@@ -189,6 +201,11 @@ class CarTyre:
         self._mu = None                   # see _friction()
         self._stick_step = None           # standstill friction of this step, see standstill_friction()
         self.braked = False               # a brake acts on the wheel this step (set by the car's brakes)
+        #: the longitudinal force's dependence on the end-of-step spin rate implicit (see :meth:`advance`);
+        #: False: the purely staggered update (kept to show what it does at a step beyond its limit)
+        self.implicit_spin = True
+        self._spin_damper = None          # the damper carrying it (see attach())
+        self._implicit = None             # (d state / d Omega, d Fx / d Omega, Omega) of the step: see end_step()
 
     def spin_angle(self, mbs) -> float:
         """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
@@ -237,21 +254,35 @@ class CarTyre:
         Fz_s = max(Fz, 1.0)
         sk, sa = self.mf.relaxation_lengths(Fz_s, gamma)
         if contact_law:
-            q_x = _lag_step(q_x, minus_vsx, abs(V) / self._sigma, h)
+            decay, length = abs(V) / self._sigma, 1.0
         else:
-            q_x = _lag_step(q_x, minus_vsx / sk, abs(V) / sk, h)
+            decay, length = abs(V) / sk, sk
+        q_x = _lag_step(q_x, minus_vsx / length, decay, h)
+        # the state's sensitivity to the end-of-step spin rate (d(-Vsx)/dOmega = re), see end_step()
+        dq_dOmega = _lag_gain(decay, h) * rolling_radius(self.law.constants, rc, dre, self.law.constants.rf0 + rc - r) / length \
+            if (self.implicit_spin and h > 0.0) else 0.0
         alpha_lag = _lag_step(alpha_lag, Vsy / sa, abs(V) / sa, h)
         # only a braked wheel stops and sticks: the free-rolling car at 1-3 km/h (chapter 5's lowest
         # speeds) keeps its tyre's own forces
         w_stick = standstill_weight(V) if self.braked else 0.0
         if w_stick > 0.0:
             # the slips left from before the stop relax as at VXLOW (no deflection stored at rest)
-            q_x *= math.exp(-w_stick * STANDSTILL_SPEED_MPS * h / (self._sigma if contact_law else sk))
+            stick_decay = math.exp(-w_stick * STANDSTILL_SPEED_MPS * h / (self._sigma if contact_law else sk))
+            q_x *= stick_decay
+            dq_dOmega *= stick_decay
             alpha_lag *= math.exp(-w_stick * STANDSTILL_SPEED_MPS * h / sa)
         self.state = [q_x, alpha_lag]
         kappa_lag = q_x / self._sigma if contact_law else q_x
         Fx_mf, Fy, Mz = self.mf.forces(kappa_lag, alpha_lag, gamma, Fz, V)
         Fx = self.law.constants.CFx * q_x if contact_law else Fx_mf
+        if dq_dOmega == 0.0 or Fz <= 0.0:
+            dFx_dOmega = 0.0
+        elif contact_law:
+            dFx_dOmega = self.law.constants.CFx * dq_dOmega
+        else:
+            # the Magic Formula's slope dFx/dkappa' at this slip (saturating, negative beyond the peak)
+            dk = _SLOPE_STEP
+            dFx_dOmega = (self.mf.forces(kappa_lag + dk, alpha_lag, gamma, Fz, V)[0] - Fx_mf) / dk * dq_dOmega
         fy_nu = mz_nu = 0.0
         if self._lateral:
             # phi: the spin angle (0 when the in-plane part is uniform, so read it here)
@@ -260,6 +291,7 @@ class CarTyre:
             Fy, Mz = Fy + fy_nu, Mz + mz_nu
         if w_stick > 0.0:
             Fx, Fy, Mz = ((1.0 - w_stick) * f for f in (Fx, Fy, Mz))
+            dFx_dOmega *= 1.0 - w_stick
             self._stick_step = (w_stick, ex, ey, r, self._friction(Fz) * max(Fz, 0.0))
         else:
             self._stick_step = None
@@ -289,6 +321,13 @@ class CarTyre:
             mbs.SetLoadParameter(self._rim_loads[0], "loadVector",
                                  [hub_torque_Nm * a[i] - I_rim * Om_rim * gyro[i] for i in range(3)])
             mbs.SetLoadParameter(self._rim_loads[1], "load", spin_torque_Nm)
+        # Fx at the end of the step: Fx + dFx/dOmega (Omega_end - Omega), whose torque -r Fx about the axle is
+        # a damper r dFx/dOmega on the spin about Omega: in Exudyn's Jacobian, so the Newton iteration takes it
+        damping = r * dFx_dOmega
+        spin += damping * Omega
+        self._implicit = (dq_dOmega, dFx_dOmega, Omega) if dq_dOmega else None
+        if self._spin_damper is not None:
+            mbs.SetObjectParameter(self._spin_damper, "damping", damping)
         if self._loads is not None:
             mbs.SetLoadParameter(self._loads[0], "loadVector", F)
             mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
@@ -300,6 +339,20 @@ class CarTyre:
                      "kappa_kinematic": minus_vsx / abs(V) if abs(V) > 0.1 else 0.0, "spin_axis": a, "M_axle_Nm": M_axle,
                      "hub_omega_axle_radps": _dot(w, a)}
         return self.last
+
+    def end_step(self, mbs):
+        """After the step converged: the slip state and the recorded Fx with the spin rate reached, so that
+        the state is the exact exponential update with the end-of-step input (and the loads the spin saw)."""
+        if self._implicit is None:
+            return
+        dq, dF, Omega = self._implicit
+        dOmega = self.spin_rate(mbs) - Omega
+        self.state[0] += dq * dOmega
+        o = self.last
+        for k in ("Fx_N", "Fx_lag_N"):
+            o[k] += dF * dOmega
+        o["kappa_lag"] = self.state[0] / self._sigma if self.longitudinal == "contact_law" else self.state[0]
+        self._implicit = None
 
     def standstill_friction(self, mbs, velocity):
         """World (Fx, Fy) [N] on the contact body's centre at low speed (:data:`STANDSTILL_SPEED_MPS`):
@@ -357,8 +410,13 @@ class CarTyre:
             springForceUserFunction=spring, visualization=VCartesian(show=False)))
         f = mbs.CreateForce(itemNumber=c.body, localPosition=[0.0, 0.0, 0.0], show=False)
         m = mbs.CreateTorque(itemNumber=c.body, show=False)
-        spin = mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, c.spin_node), load=0.0))
+        spin_marker = self._spin_marker(mbs, c.spin_node)
+        spin = mbs.AddLoad(LoadCoordinate(markerNumber=spin_marker, load=0.0))
         self._loads = (f, m, spin)
+        # the implicit share of Fx on the spin (advance()): a damper to ground, updated every step
+        ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+        self._spin_damper = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
+            markerNumbers=[ground, spin_marker], stiffness=0.0, damping=0.0, visualization=VCoordinate(show=False)))
         if c is not self.rim:
             self._rim_loads = (mbs.CreateTorque(itemNumber=wheel_body, show=False),
                                mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, rim_spin), load=0.0)))
@@ -369,7 +427,7 @@ class CarTyre:
 
     def set_initial_state(self, mbs, wheel_coordinates, Fz_N, speed_mps, Omega):
         """Spin coordinates at Omega, a separate contact body where the body puts it."""
-        self._stick_step = None
+        self._stick_step = self._implicit = None
         for node in {self.rim.spin_node, self.spin_node}:
             mbs.SetNodeParameter(node, "initialCoordinates", [0.0])
             mbs.SetNodeParameter(node, "initialVelocities", [float(Omega)])

@@ -373,6 +373,8 @@ class RollingCar:
                      if wanted(*(f"{name}_{q}" for q in self._TYRE)) or (want_hub and tyre is fl)]
 
         def post_step(mbs_, t):
+            for tyre in self.tyres.values():
+                tyre.end_step(mbs_)
             counter[0] += 1
             if counter[0] % record_every:
                 return True
