@@ -23,8 +23,8 @@ def test_step_from_the_physics():
     assert car_step(T, 21, 15.0) == pytest.approx(T / 21 / 25)        # the 'peak' bump's 21 orders
     assert car_step(0.68, 1, 80.0) == pytest.approx(1 / 80.0 / 20)    # the rigid ring's in-plane mode
     assert car_step(T, 1, 15.0, body_s=2e-4) == 2e-4                  # the tyre body's staggering bound
-    V = 5 / 3.6                                     # walking speed: the staggered spin-slip loop
-    assert car_step(1.36, 1, 15.0, 0.1416 / V) == pytest.approx(V / 0.1416 / 2e4)
+    V = 5 / 3.6                 # walking speed: the spin-slip loop (Fx's spin dependence implicit) sets no bound
+    assert car_step(1.36, 1, 15.0, 0.1416 / V) == MAX_STEP_S
 
 
 @pytest.mark.slow

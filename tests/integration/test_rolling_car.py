@@ -162,17 +162,15 @@ def test_unknown_corner_for_a_tyre_body():
 
 
 def test_ring_car_rolls_at_the_step_of_its_staggering_limit():
-    """Issue 15 item 5: the ring's spin / slip mode (~110 Hz) under the car's staggered slip update. At
-    20 km/h the car rolling from its start at the ring's step (rigs.full_vehicle.body_step) keeps the
-    ring spinning at V / re (the rolling kinematics, not the implementation's output), with its ~110 Hz
-    content decaying; at the 1 ms step the equilibrium used to settle at, the same start reverses the
-    spin within 0.3 s (the bug: -32 rad/s at 20 km/h)."""
+    """Issue 15: the ring's spin / slip mode (~117 Hz) under the car's slip update. At 5 km/h the car
+    rolling from its start at the ring's step (rigs.full_vehicle.body_step, 0.45 ms: 2.8x the fully
+    staggered update's 0.16 ms) keeps the ring spinning at V / re (the rolling kinematics, not the
+    implementation's output), with its fast content decaying; at the same step the fully staggered
+    update (Fx behind the spin rate by a step, ``implicit_spin`` off) grows it (~9 1/s)."""
     from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, body_step
-    speed, T = 20.0, 0.3
-    car = RollingCar(tyre=TYRE, preload=_preload("unloaded"), tyre_models={"fl": "rigid_ring"})
-    rolling = speed / 3.6 / car.tyres["fl"].law.re0_m
+    speed, T = 5.0, 0.5
     h = body_step(TYRE, "rigid_ring", speed)
-    assert 0.15e-3 < h < 0.5 * MAX_STEP_S
+    assert 0.4e-3 < h < 0.5 * MAX_STEP_S
 
     def fast(res, a, b):        # rms of the spin rate's content above 50 Hz over [a, b) s
         t, om = res["time"], res["fl_Omega_radps"]
@@ -181,12 +179,17 @@ def test_ring_car_rolls_at_the_step_of_its_staggering_limit():
         X[np.fft.rfftfreq(x.size, t[1] - t[0]) < 50.0] = 0.0
         return float(np.sqrt(np.mean(np.fft.irfft(X, x.size) ** 2)))
 
-    res = car.run(speed, T, step_s=h)
-    assert abs(res["fl_Omega_radps"][-1] / rolling - 1.0) < 1e-3
-    assert fast(res, 0.2, 0.3) < fast(res, 0.05, 0.15)
-    coarse = car.run(speed, T, step_s=MAX_STEP_S)
-    assert fast(coarse, 0.2, 0.3) > 10 * fast(coarse, 0.05, 0.15)
-    assert np.min(coarse["fl_Omega_radps"]) < 0.0
+    runs = {}
+    for implicit in (True, False):
+        car = RollingCar(tyre=TYRE, preload=_preload("unloaded"), tyre_models={"fl": "rigid_ring"})
+        for tyre in car.tyres.values():
+            tyre.implicit_spin = implicit
+        runs[implicit] = car.run(speed, T, step_s=h, record=("fl_Omega_radps",))
+    rolling = speed / 3.6 / car.tyres["fl"].law.re0_m
+    new, staggered = runs[True], runs[False]
+    assert abs(new["fl_Omega_radps"][-1] / rolling - 1.0) < 1e-3
+    assert fast(new, 0.4, 0.5) < 0.5 * fast(new, 0.05, 0.15)
+    assert fast(staggered, 0.4, 0.5) > 5 * fast(staggered, 0.05, 0.15)
 
 
 def test_step_bound_of_a_tyre_body():
@@ -198,13 +201,13 @@ def test_step_bound_of_a_tyre_body():
     ring = tyre_body("rigid_ring", load_tyre(TYRE))
     r = ring.ring
     own = r.sidewall_cx_Ns_per_m / r.ring_mass_kg + r.sidewall_crot_Nms_per_rad / r.ring_Iyy_kgm2
-    steps = [body_step(TYRE, "rigid_ring", v) for v in (5.0, 20.0, 50.0)]
+    steps = [body_step(TYRE, "rigid_ring", v) for v in (1.0, 5.0, 20.0)]
     assert steps == sorted(steps) and steps[-1] < MAX_STEP_S
     # a straight line in V / sigma whose intercept is the sidewalls' damping of the ring's spin and x
     slope = ring.stagger_limit_s(1.0) - ring.stagger_limit_s(0.0)
     assert ring.stagger_limit_s(0.0) / slope == pytest.approx(own)
     V = 20.0 / 3.6
-    assert steps[1] == pytest.approx(ring.stagger_limit_s(V / ring.law.constants.sigma) / STAGGER_MARGIN)
+    assert steps[2] == pytest.approx(ring.stagger_limit_s(V / ring.law.constants.sigma) / STAGGER_MARGIN)
 
 
 @pytest.mark.slow

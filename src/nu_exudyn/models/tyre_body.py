@@ -41,16 +41,19 @@ CARRIER = ("x", "z", "theta")
 #: implicit step, whose numerical damping takes those modes out
 RING_LOCK_N_PER_M = 2.0e7
 RING_LOCK_NM_PER_RAD = 2.0e6
-#: the full car advances the slip states staggered (vehicle.rolling: from the last step's state), which
-#: feeds the ring's coupled spin / longitudinal slip mode (~110 Hz: ring inertia against the stiff
+#: the full car advances the slip states staggered (vehicle.rolling: from the last step's state), with the
+#: longitudinal force's dependence on the end-of-step spin rate implicit (a damper on the spin in the
+#: Newton Jacobian); what stays staggered (Fx behind the ring's own x velocity, the lateral slip) still
+#: feeds the ring's coupled spin / longitudinal slip mode (~117 Hz: ring inertia against the stiff
 #: residual contact) a negative damping proportional to the step. Its own damping is the sidewall
 #: dampers' (cx/m + crot/I) plus the slip relaxation V/sigma, so a step is stable below
 #: (cx/m + crot/I + V/sigma) / this gain. MEASURED on the car (radial_vehicle ring, growth rate of the
-#: ~110 Hz content from the rolling start, zero crossing between two steps): 0.34 ms at 5 km/h, 0.40 at
-#: 10, 0.54 at 20, 0.88 at 50 km/h, a straight line in V/sigma with intercept 78 1/s (cx/m + crot/I:
-#: 72) and slope 1 / 2.8e5 s^2. At 1 ms (the equilibrium's earlier step) 5-50 km/h grow: at 20 km/h at
-#: 36 1/s, which reversed the spin within 0.25 s (issue 15 item 5)
-RING_STAGGER_GAIN_PER_S2 = 2.8e5
+#: > 50 Hz spin content from the rolling start over 1.5 s): neutral at ~0.87 ms at 1 km/h (0.8 ms decays
+#: at 2.6 1/s, 1 ms grows at 5.4 1/s), below 0.9 ms at 2 km/h (grows at 1.1 1/s), ~0.95 ms at 5 km/h
+#: (0.9 ms decays at 1.8 1/s), above 1 ms from 10 km/h on; this gain puts the line below every one of
+#: them. The fully staggered update (issue 15 item 5: Fx behind the spin too) had a gain of 2.8e5: 0.34 ms
+#: at 5 km/h, 0.54 at 20, and at 1 ms the ring's spin reversed within 0.25 s at 20 km/h
+RING_STAGGER_GAIN_PER_S2 = 1.0e5
 
 
 class TyreBody:
@@ -94,8 +97,8 @@ class TyreBody:
         return []
 
     def stagger_limit_s(self, relaxation_rate_per_s: float) -> float:
-        """The largest step [s] at which a staggered slip update (the full car's, vehicle.rolling) keeps
-        the body's own spin / slip mode stable, at the slip relaxation rate V / sigma [1/s]; inf: the
+        """The largest step [s] at which the full car's slip update (vehicle.rolling: staggered, with the
+        longitudinal force's spin dependence implicit) keeps the body's own spin / slip mode stable, at the slip relaxation rate V / sigma [1/s]; inf: the
         contact acts on the carrier (whose own loop the rig bounds)."""
         return float("inf")
 

@@ -49,13 +49,16 @@ steps in the period of the highest significant order of the profile (``steady.si
 'peak' bump has ~21 orders, 460 Hz at 150 km/h) and :data:`STEPS_PER_MODE` in the period of the highest
 mode of interest (wheel hop ~15 Hz, the rigid ring's in-plane modes when the ring is on the car), and
 :data:`STEPS_PER_LAG` in the tyre's lag time sigma / V (the staggered slip states are first order in
-h V / sigma: at 150 km/h a 1 ms step moved the amplitudes by more than 2 % when halved), and at walking
-speed h <= (V / sigma) / :data:`STAGGER_LIMIT_PER_S2` (the staggering destabilises the lightly damped
-spin-slip loop: at 5 km/h a 1 ms step diverges slowly, 0.49 ms converges), and a tyre body with its own
-spin (the rigid ring) below its own limit over :data:`STAGGER_MARGIN` (:func:`body_step`: the ring's
-~110 Hz spin / slip mode: 0.25 ms at 20 km/h, 0.16 ms at 5 km/h). The uniform rolling equilibrium is settled at
-:func:`body_step` too (1 ms for the single point): at 1 ms the ring's mode grew at 36 1/s at 20 km/h and
-reversed the ring's spin within the settling (issue 15 item 5), which no extrapolation recovers.
+h V / sigma: at 150 km/h a 1 ms step moved the amplitudes by more than 2 % when halved), and a tyre body
+with its own spin (the rigid ring) below its own limit over :data:`STAGGER_MARGIN` (:func:`body_step`:
+the ring's ~117 Hz spin / slip mode: 0.45 ms at 5 km/h, 0.53 at 10 km/h; above ~17 km/h the ring's mode
+rule, 0.625 ms, binds). The tyre's Fx is staggered but its dependence on the end-of-step spin rate is
+implicit (vehicle.rolling), so the wheel's own spin-slip loop sets no bound: the single-point car at 1,
+2 and 5 km/h rolls stably at 1 ms (its spin oscillation decays at ~2 1/s), where the fully staggered
+update grew at 0.8 and 0.2 1/s and needed h <= (V / sigma) / 2e4 (0.49 ms at 5 km/h, 0.1 ms at 1 km/h);
+the fully staggered ring needed 0.16 ms at 5 km/h, 0.25 ms at 20 km/h. The uniform rolling equilibrium is
+settled at :func:`body_step` too (1 ms for the single point): at 1 ms the fully staggered ring's mode grew
+at 36 1/s at 20 km/h and reversed the ring's spin within the settling (issue 15 item 5), which no extrapolation recovers.
 
 ``method="settle"`` keeps the earlier settle-and-window run (4 s of settling from the standstill car at
 the speed, a window of at least 2 s split into synchronously averaged halves after a joint trend
@@ -93,12 +96,8 @@ NEWTON_TOLERANCE = 1e-5     # the car's runs: Newton's residual reduction in a s
 SPIN_TOL = 0.25             # the equilibrium's front-left spin rate within this of V / re0, else no rolling
 STEPS_PER_ORDER = 25        # steps in the period of the highest significant order
 STEPS_PER_MODE = 20         # steps in the period of the highest mode of interest
-STAGGER_LIMIT_PER_S2 = 2e4  # h <= (V / sigma) / this: the staggered slip update feeds the wheel's spin-slip
-                            # mode (~20 Hz) negative damping ~ h, its own damping is V / sigma; measured
-                            # at 5 km/h: 1 ms grows from the equilibrium, 0.49 and 0.25 ms converge
 STAGGER_MARGIN = 2.0        # a tyre body's own staggering limit (TyreBody.stagger_limit_s, its neutral step)
-                            # over this: the wheel's rule above sits twice below its neutral step (5 km/h:
-                            # 1 ms grows at 0.05 1/s), and so does the body's
+                            # over this (as the wheel's own loop had, when it was staggered)
 STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the staggered slip update is first
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
@@ -157,13 +156,12 @@ def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.in
     profile's highest significant ``order``, the highest mode of interest ``mode_hz``, the tyre's
     lag time ``lag_s`` = sigma / V and the tyre body's own staggering bound ``body_s`` (:func:`body_step`)."""
     return min(MAX_STEP_S, period_s / order / STEPS_PER_ORDER, 1.0 / mode_hz / STEPS_PER_MODE,
-               lag_s / STEPS_PER_LAG, 1.0 / (lag_s * STAGGER_LIMIT_PER_S2) if math.isfinite(lag_s) else math.inf,
-               body_s)
+               lag_s / STEPS_PER_LAG, body_s)
 
 
 def body_step(tyre, tyre_model: str, speed_kmh: float) -> float:
     """The largest step [s], at most :data:`MAX_STEP_S`, that keeps the front-left tyre body's own spin /
-    slip mode stable under the staggered slip update with the margin :data:`STAGGER_MARGIN`
+    slip mode stable under the car's slip update (staggered, Fx's spin dependence implicit) with the margin :data:`STAGGER_MARGIN`
     (:meth:`~nu_exudyn.models.tyre_body.TyreBody.stagger_limit_s`): :data:`MAX_STEP_S` for the single
     point (its loop is the wheel's, bounded in :func:`car_step`)."""
     from ..models.tyre_body import tyre_body

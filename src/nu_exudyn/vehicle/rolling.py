@@ -48,7 +48,25 @@ are advanced once per step, before the implicit step, from the converged state o
 iteration. Done implicitly (ODE1 nodes and user-function loads), Exudyn needs 6-8 Newton iterations
 and a Jacobian per step because loads are not in its Jacobian: 0.16 simulated s per wall s, against
 ~1 staggered. The staggering is first order in the step: the order of the error is shown by a test
-that halves the step (tests/vehicle/test_rolling_car.py).
+that halves the step (tests/integration/test_car_step_halving.py).
+
+Fully staggered, Fx lags the spin rate by a step: a delayed spring on the spin / slip loop, whose
+negative damping ~ h bounded the step (the wheel's loop: 0.49 ms at 5 km/h; the rigid ring's ~117 Hz
+spin / slip mode: 0.16 ms at 5 km/h). So the longitudinal force's dependence on the END-of-step spin
+rate is implicit (:meth:`CarTyre.advance`): with the lag's exact update x+ = x e^(-lh) + g input,
+g = (1 - e^(-lh)) / l, and d(-Vsx)/dOmega = re (the contact law's rolling radius), the end-of-step force
+is Fx + dFx/dOmega (Omega+ - Omega), dFx/dOmega = CFx g re (contact law) or the Magic Formula's slope
+dFx/dkappa' (one extra evaluation) times g re / sigma_kappa. Its torque -r Fx about the axle is a linear
+damper r dFx/dOmega on the contact body's spin coordinate about the step start's Omega: an Exudyn
+coordinate spring-damper to ground whose damping is set every step (in Exudyn's Jacobian analytically,
+no Python in the iteration), with the constant part in the spin load. After the step
+(:meth:`CarTyre.end_step`) the slip state takes the spin rate reached, so it stays the exact exponential
+update with the end-of-step spin rate. The wheel-centre speed V and the lateral slip stay staggered (the
+body's horizontal force is the step start's Fx: the car's mass makes V slow; the ring's remaining bound,
+:data:`~nu_exudyn.models.tyre_body.RING_STAGGER_GAIN_PER_S2`, is what they leave). Measured: the
+single-point car rolls stably at 1 ms from 1 km/h on, the ring car's neutral step is ~0.87 ms at
+1-2 km/h and above 1 ms from 10 km/h (fully staggered: 0.34 ms at 5 km/h). The standstill fade scales
+the damper with the lagged forces (gone at rest, where the stick friction takes over).
 """
 import math
 
