@@ -1,5 +1,6 @@
 """The full car on rolling tyres: limit cases and conservation checks (no thesis numbers here)."""
 from dataclasses import replace
+import math
 
 import numpy as np
 import pytest
@@ -161,53 +162,53 @@ def test_unknown_corner_for_a_tyre_body():
         RollingCar(tyre_models={"front": "rigid_ring"})
 
 
-def test_ring_car_rolls_at_the_step_of_its_staggering_limit():
-    """Issue 15: the ring's spin / slip mode (~117 Hz) under the car's slip update. At 5 km/h the car
-    rolling from its start at the ring's step (rigs.full_vehicle.body_step, 0.45 ms: 2.8x the fully
-    staggered update's 0.16 ms) keeps the ring spinning at V / re (the rolling kinematics, not the
-    implementation's output), with its fast content decaying; at the same step the fully staggered
-    update (Fx behind the spin rate by a step, ``implicit_spin`` off) grows it (~9 1/s)."""
-    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, body_step
-    speed, T = 5.0, 0.5
-    h = body_step(TYRE, "rigid_ring", speed)
-    assert 0.4e-3 < h < 0.5 * MAX_STEP_S
+def _fast_spin(res, a, b):
+    """rms of the front-left spin rate's content above 50 Hz (the ring's ~117 Hz spin / slip mode) over [a, b) s"""
+    t, om = res["time"], res["fl_Omega_radps"]
+    x = om[(t >= a) & (t < b)]
+    X = np.fft.rfft(x - x.mean())
+    X[np.fft.rfftfreq(x.size, t[1] - t[0]) < 50.0] = 0.0
+    return float(np.sqrt(np.mean(np.fft.irfft(X, x.size) ** 2)))
 
-    def fast(res, a, b):        # rms of the spin rate's content above 50 Hz over [a, b) s
-        t, om = res["time"], res["fl_Omega_radps"]
-        x = om[(t >= a) & (t < b)]
-        X = np.fft.rfft(x - x.mean())
-        X[np.fft.rfftfreq(x.size, t[1] - t[0]) < 50.0] = 0.0
-        return float(np.sqrt(np.mean(np.fft.irfft(X, x.size) ** 2)))
 
-    runs = {}
-    for implicit in (True, False):
-        car = RollingCar(tyre=TYRE, preload=_preload("unloaded"), tyre_models={"fl": "rigid_ring"})
-        for tyre in car.tyres.values():
-            tyre.implicit_spin = implicit
-        runs[implicit] = car.run(speed, T, step_s=h, record=("fl_Omega_radps",))
-    rolling = speed / 3.6 / car.tyres["fl"].law.re0_m
-    new, staggered = runs[True], runs[False]
+def _ring_car_run(speed_kmh, t_end_s, step_s, spin=True, speed=True):
+    car = RollingCar(tyre=TYRE, preload=_preload("unloaded"), tyre_models={"fl": "rigid_ring"})
+    for tyre in car.tyres.values():
+        tyre.implicit_spin, tyre.implicit_speed = spin, speed
+    rolling = speed_kmh / 3.6 / car.tyres["fl"].law.re0_m
+    return car.run(speed_kmh, t_end_s, step_s=step_s, record=("fl_Omega_radps",)), rolling
+
+
+@pytest.mark.parametrize("speed_kmh, t_end_s, partial", [(5.0, 0.5, "fully staggered"), (1.0, 1.0, "spin only")])
+def test_ring_car_rolls_at_the_step_of_its_staggering_limit(speed_kmh, t_end_s, partial):
+    """Issue 15: the ring's spin / slip mode (~117 Hz) under the car's slip update, whose longitudinal
+    force depends implicitly on the end-of-step spin rate and wheel-centre speed. At the ring car's step
+    (rigs.full_vehicle.car_step: 0.625 ms, the ring's mode rule, at 5 km/h; 1 ms, the car's largest, at
+    1 km/h) the car rolling from its start keeps the ring spinning at V / re (the rolling kinematics,
+    not the implementation's output) with its fast content decaying. At the same step the fully
+    staggered update (Fx behind the spin rate by a step: it needed 0.16 ms at 5 km/h) grows it, and so
+    does the update with only the spin rate implicit at 1 km/h (the ring's x velocity matters too)."""
+    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, body_step, car_step, highest_mode_hz
+    from nu_exudyn.models.tyre_body import tyre_body
+    sigma = tyre_body("rigid_ring", load_tyre(TYRE)).law.constants.sigma
+    V = speed_kmh / 3.6
+    h = car_step(math.inf, 1, highest_mode_hz(TYRE, "rigid_ring"), sigma / V, body_step(TYRE, "rigid_ring", speed_kmh)) \
+        if speed_kmh > 1.0 else MAX_STEP_S
+    assert h >= 0.6e-3
+    new, rolling = _ring_car_run(speed_kmh, t_end_s, h)
+    early, late = (0.1 * t_end_s, 0.3 * t_end_s), (0.8 * t_end_s, t_end_s)
     assert abs(new["fl_Omega_radps"][-1] / rolling - 1.0) < 1e-3
-    assert fast(new, 0.4, 0.5) < 0.5 * fast(new, 0.05, 0.15)
-    assert fast(staggered, 0.4, 0.5) > 5 * fast(staggered, 0.05, 0.15)
+    assert _fast_spin(new, *late) < 0.5 * _fast_spin(new, *early)
+    other, _ = _ring_car_run(speed_kmh, t_end_s, h, spin=partial == "spin only", speed=False)
+    assert _fast_spin(other, *late) > 5 * _fast_spin(other, *early), partial
 
 
 def test_step_bound_of_a_tyre_body():
-    """The single point adds no bound of its own (its loop is the wheel's, in car_step); the ring's
-    grows with the slip relaxation V / sigma, from the sidewalls' damping at standstill."""
-    from nu_exudyn.models.tyre_body import tyre_body
-    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, STAGGER_MARGIN, body_step
-    assert body_step(TYRE, "single_point", 5.0) == MAX_STEP_S
-    ring = tyre_body("rigid_ring", load_tyre(TYRE))
-    r = ring.ring
-    own = r.sidewall_cx_Ns_per_m / r.ring_mass_kg + r.sidewall_crot_Nms_per_rad / r.ring_Iyy_kgm2
-    steps = [body_step(TYRE, "rigid_ring", v) for v in (1.0, 5.0, 20.0)]
-    assert steps == sorted(steps) and steps[-1] < MAX_STEP_S
-    # a straight line in V / sigma whose intercept is the sidewalls' damping of the ring's spin and x
-    slope = ring.stagger_limit_s(1.0) - ring.stagger_limit_s(0.0)
-    assert ring.stagger_limit_s(0.0) / slope == pytest.approx(own)
-    V = 20.0 / 3.6
-    assert steps[2] == pytest.approx(ring.stagger_limit_s(V / ring.law.constants.sigma) / STAGGER_MARGIN)
+    """Neither tyre body adds a bound of its own to the car's step any more (the implicit Fx, see
+    models.tyre_body.TyreBody.stagger_limit_s); the rig's accuracy rules remain."""
+    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, body_step
+    for model in ("single_point", "rigid_ring"):
+        assert [body_step(TYRE, model, v) for v in (1.0, 5.0, 20.0)] == [MAX_STEP_S] * 3, model
 
 
 @pytest.mark.slow

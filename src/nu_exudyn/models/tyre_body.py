@@ -41,19 +41,6 @@ CARRIER = ("x", "z", "theta")
 #: implicit step, whose numerical damping takes those modes out
 RING_LOCK_N_PER_M = 2.0e7
 RING_LOCK_NM_PER_RAD = 2.0e6
-#: the full car advances the slip states staggered (vehicle.rolling: from the last step's state), with the
-#: longitudinal force's dependence on the end-of-step spin rate implicit (a damper on the spin in the
-#: Newton Jacobian); what stays staggered (Fx behind the ring's own x velocity, the lateral slip) still
-#: feeds the ring's coupled spin / longitudinal slip mode (~117 Hz: ring inertia against the stiff
-#: residual contact) a negative damping proportional to the step. Its own damping is the sidewall
-#: dampers' (cx/m + crot/I) plus the slip relaxation V/sigma, so a step is stable below
-#: (cx/m + crot/I + V/sigma) / this gain. MEASURED on the car (radial_vehicle ring, growth rate of the
-#: > 50 Hz spin content from the rolling start over 1.5 s): neutral at ~0.87 ms at 1 km/h (0.8 ms decays
-#: at 2.6 1/s, 1 ms grows at 5.4 1/s), below 0.9 ms at 2 km/h (grows at 1.1 1/s), ~0.95 ms at 5 km/h
-#: (0.9 ms decays at 1.8 1/s), above 1 ms from 10 km/h on; this gain puts the line below every one of
-#: them. The fully staggered update (issue 15 item 5: Fx behind the spin too) had a gain of 2.8e5: 0.34 ms
-#: at 5 km/h, 0.54 at 20, and at 1 ms the ring's spin reversed within 0.25 s at 20 km/h
-RING_STAGGER_GAIN_PER_S2 = 1.0e5
 
 
 class TyreBody:
@@ -98,8 +85,13 @@ class TyreBody:
 
     def stagger_limit_s(self, relaxation_rate_per_s: float) -> float:
         """The largest step [s] at which the full car's slip update (vehicle.rolling: staggered, with the
-        longitudinal force's spin dependence implicit) keeps the body's own spin / slip mode stable, at the slip relaxation rate V / sigma [1/s]; inf: the
-        contact acts on the carrier (whose own loop the rig bounds)."""
+        longitudinal force's dependence on the end-of-step spin rate and wheel-centre speed implicit) keeps
+        the body's own modes stable, at the slip relaxation rate V / sigma [1/s]; inf: no bound of its own.
+        Both bodies have none now: the rigid ring's ~117 Hz spin / slip mode, which bounded the fully
+        staggered update (0.16 ms at 5 km/h, 0.25 ms at 20 km/h; at 1 ms its spin reversed within 0.25 s
+        at 20 km/h, issue 15 item 5), decays on the car at 1 and 5 km/h at 1, 1.25 and 2.5 ms (1.4-3.5 1/s,
+        measured from the rolling start); the spin-only implicit update still grew it at 1 ms (5.4 1/s
+        at 1 km/h). A body whose own loop a staggered part bounds says so here."""
         return float("inf")
 
     # ---- forces ---------------------------------------------------------------------------------
@@ -202,10 +194,6 @@ class RigidRing(TyreBody):
     def decay_rates(self):
         r = self.ring
         return [r.sidewall_cx_Ns_per_m / (2 * r.ring_mass_kg), r.sidewall_crot_Nms_per_rad / (2 * r.ring_Iyy_kgm2)]
-
-    def stagger_limit_s(self, relaxation_rate_per_s):
-        # the mode's own damping: twice the sidewalls' decay rates plus the relaxation (RING_STAGGER_GAIN_PER_S2)
-        return (2.0 * sum(self.decay_rates()) + float(relaxation_rate_per_s)) / RING_STAGGER_GAIN_PER_S2
 
     def attach(self, carrier: WheelCarrier) -> WheelCarrier:
         """A ring body at the wheel centre (mass, tilt inertia; its spin is a ``Node1D`` as the wheel's)

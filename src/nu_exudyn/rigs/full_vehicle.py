@@ -49,16 +49,16 @@ steps in the period of the highest significant order of the profile (``steady.si
 'peak' bump has ~21 orders, 460 Hz at 150 km/h) and :data:`STEPS_PER_MODE` in the period of the highest
 mode of interest (wheel hop ~15 Hz, the rigid ring's in-plane modes when the ring is on the car), and
 :data:`STEPS_PER_LAG` in the tyre's lag time sigma / V (the staggered slip states are first order in
-h V / sigma: at 150 km/h a 1 ms step moved the amplitudes by more than 2 % when halved), and a tyre body
-with its own spin (the rigid ring) below its own limit over :data:`STAGGER_MARGIN` (:func:`body_step`:
-the ring's ~117 Hz spin / slip mode: 0.45 ms at 5 km/h, 0.53 at 10 km/h; above ~17 km/h the ring's mode
-rule, 0.625 ms, binds). The tyre's Fx is staggered but its dependence on the end-of-step spin rate is
-implicit (vehicle.rolling), so the wheel's own spin-slip loop sets no bound: the single-point car at 1,
-2 and 5 km/h rolls stably at 1 ms (its spin oscillation decays at ~2 1/s), where the fully staggered
-update grew at 0.8 and 0.2 1/s and needed h <= (V / sigma) / 2e4 (0.49 ms at 5 km/h, 0.1 ms at 1 km/h);
-the fully staggered ring needed 0.16 ms at 5 km/h, 0.25 ms at 20 km/h. The uniform rolling equilibrium is
-settled at :func:`body_step` too (1 ms for the single point): at 1 ms the fully staggered ring's mode grew
-at 36 1/s at 20 km/h and reversed the ring's spin within the settling (issue 15 item 5), which no extrapolation recovers.
+h V / sigma: at 150 km/h a 1 ms step moved the amplitudes by more than 2 % when halved), and a tyre body's
+own staggering bound over :data:`STAGGER_MARGIN` (:func:`body_step`; neither body has one now). The
+tyre's Fx is staggered but its dependence on the end-of-step spin rate and wheel-centre speed is
+implicit (vehicle.rolling), so the spin / slip loops set no bound: the single-point car at 1, 2 and
+5 km/h and the ring car at 1 and 5 km/h roll stably at 1 ms (the ring's at 2.5 ms too). The fully
+staggered update needed h <= (V / sigma) / 2e4 for the wheel (0.49 ms at 5 km/h, 0.1 ms at 1 km/h) and
+the ring's own bound (0.16 ms at 5 km/h, 0.25 ms at 20 km/h); now the ring's step is its mode rule's
+0.625 ms up to the lag rule. The uniform rolling equilibrium is settled at :func:`body_step` too (1 ms):
+at 1 ms the fully staggered ring's mode grew at 36 1/s at 20 km/h and reversed the ring's spin within
+the settling (issue 15 item 5), which no extrapolation recovers.
 
 ``method="settle"`` keeps the earlier settle-and-window run (4 s of settling from the standstill car at
 the speed, a window of at least 2 s split into synchronously averaged halves after a joint trend
@@ -97,7 +97,8 @@ SPIN_TOL = 0.25             # the equilibrium's front-left spin rate within this
 STEPS_PER_ORDER = 25        # steps in the period of the highest significant order
 STEPS_PER_MODE = 20         # steps in the period of the highest mode of interest
 STAGGER_MARGIN = 2.0        # a tyre body's own staggering limit (TyreBody.stagger_limit_s, its neutral step)
-                            # over this (as the wheel's own loop had, when it was staggered)
+                            # over this (none of the bodies has one since Fx's spin and speed dependence is
+                            # implicit; the fully staggered wheel's rule sat twice below its neutral step)
 STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the staggered slip update is first
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)

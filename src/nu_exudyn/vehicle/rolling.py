@@ -50,32 +50,37 @@ and a Jacobian per step because loads are not in its Jacobian: 0.16 simulated s 
 ~1 staggered. The staggering is first order in the step: the order of the error is shown by a test
 that halves the step (tests/integration/test_car_step_halving.py).
 
-Fully staggered, Fx lags the spin rate by a step: a delayed spring on the spin / slip loop, whose
-negative damping ~ h bounded the step (the wheel's loop: 0.49 ms at 5 km/h; the rigid ring's ~117 Hz
-spin / slip mode: 0.16 ms at 5 km/h). So the longitudinal force's dependence on the END-of-step spin
-rate is implicit (:meth:`CarTyre.advance`): with the lag's exact update x+ = x e^(-lh) + g input,
-g = (1 - e^(-lh)) / l, and d(-Vsx)/dOmega = re (the contact law's rolling radius), the end-of-step force
-is Fx + dFx/dOmega (Omega+ - Omega), dFx/dOmega = CFx g re (contact law) or the Magic Formula's slope
-dFx/dkappa' (one extra evaluation) times g re / sigma_kappa. Its torque -r Fx about the axle is a linear
-damper r dFx/dOmega on the contact body's spin coordinate about the step start's Omega: an Exudyn
-coordinate spring-damper to ground whose damping is set every step (in Exudyn's Jacobian analytically,
-no Python in the iteration), with the constant part in the spin load. After the step
-(:meth:`CarTyre.end_step`) the slip state takes the spin rate reached, so it stays the exact exponential
-update with the end-of-step spin rate. The wheel-centre speed V and the lateral slip stay staggered (the
-body's horizontal force is the step start's Fx: the car's mass makes V slow; the ring's remaining bound,
-:data:`~nu_exudyn.models.tyre_body.RING_STAGGER_GAIN_PER_S2`, is what they leave). Measured: the
-single-point car rolls stably at 1 ms from 1 km/h on, the ring car's neutral step is ~0.87 ms at
-1-2 km/h and above 1 ms from 10 km/h (fully staggered: 0.34 ms at 5 km/h). The standstill fade scales
-the damper with the lagged forces (gone at rest, where the stick friction takes over).
+Fully staggered, Fx lags the spin rate and the wheel-centre speed by a step: a delayed spring on the
+spin / slip loop (u ~ re phi - x over a short time), whose negative damping ~ h bounded the step (the
+wheel's loop: 0.49 ms at 5 km/h; the rigid ring's ~117 Hz spin / slip mode: 0.16 ms at 5 km/h). So the
+longitudinal force's dependence on the END-of-step spin rate Omega and wheel-centre speed V (along the
+heading ex) is implicit (:meth:`CarTyre.advance`): with the lag's exact update x+ = x e^(-lh) + g input,
+g = (1 - e^(-lh)) / l, d(-Vsx)/dOmega = re (the contact law's rolling radius) and d(-Vsx)/dV = -1, the
+end-of-step force is Fx + c (re dOmega - dV), c = CFx g (contact law) or the Magic Formula's slope
+dFx/dkappa' (one extra evaluation) times g / sigma_kappa. It acts on the contact body along ex and, as
+the torque -r Fx, on its spin coordinate: a (non-symmetric) damping matrix about the step start's rates
+on (body x, y, spin), an Exudyn ``ObjectGenericODE2`` whose damping matrix and force vector are set every
+step, so the correction is in Exudyn's Newton Jacobian analytically, with no Python in the iteration
+(``CoordinateSpringDamperExt``'s Jacobian ignores its factors in Exudyn 1.13: 3-10x the Newton
+iterations). After the step (:meth:`CarTyre.end_step`) the slip state, the recorded Fx and the body
+force take the Omega and V reached, so the state stays the exact exponential update with end-of-step
+inputs. The lateral slip, Fy and Mz stay staggered. Measured on the car (growth of the spin oscillation
+from the rolling start): the single-point car rolls stably at 1 ms from 1 km/h on (the fully staggered
+update grew at 0.8 1/s at 2 km/h, 0.2 1/s at 5 km/h); the ring car at 1 and 5 km/h at 1, 1.25 and 2.5 ms
+(its mode decays at 1.4-3.5 1/s); with Omega implicit but V staggered, the ring grew at 5.4 1/s at 1 km/h
+and 1 ms, and the body force lagging the spin torque moved the 20 km/h hub Fx amplitude by 1.6 % at 1 ms
+(0.2 % with both). The standstill fade scales c with the lagged forces (gone at rest, where the stick
+friction takes over); a lift-off has none.
 """
 import math
 
 import exudyn as exu
+import numpy as np
 from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition,
-                                  Node1D, NodePointGround, ObjectConnectorCartesianSpringDamper,
-                                  ObjectConnectorCoordinateSpringDamper, ObjectRotationalMass1D,
+                                  Node1D, ObjectConnectorCartesianSpringDamper,
+                                  ObjectGenericODE2, ObjectRotationalMass1D,
                                   VObjectConnectorCartesianSpringDamper as VCartesian,
-                                  VObjectConnectorCoordinateSpringDamper as VCoordinate,
+                                  VObjectGenericODE2 as VGeneric,
                                   VObjectRotationalMass1D as VRotor)
 
 from ..models.contact import contact_core, rolling_radius
@@ -222,8 +227,10 @@ class CarTyre:
         #: the longitudinal force's dependence on the end-of-step spin rate implicit (see :meth:`advance`);
         #: False: the purely staggered update (kept to show what it does at a step beyond its limit)
         self.implicit_spin = True
-        self._spin_damper = None          # the damper carrying it (see attach())
-        self._implicit = None             # (d state / d Omega, d Fx / d Omega, Omega) of the step: see end_step()
+        #: and its dependence on the end-of-step wheel-centre speed, on the body too (False: on the spin only)
+        self.implicit_speed = True
+        self._implicit_object = self._n_implicit = self._D = self._f = None    # carrying them: see attach()
+        self._implicit = None             # what end_step() needs of the step (see advance())
 
     def spin_angle(self, mbs) -> float:
         """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
@@ -276,9 +283,9 @@ class CarTyre:
         else:
             decay, length = abs(V) / sk, sk
         q_x = _lag_step(q_x, minus_vsx / length, decay, h)
-        # the state's sensitivity to the end-of-step spin rate (d(-Vsx)/dOmega = re), see end_step()
-        dq_dOmega = _lag_gain(decay, h) * rolling_radius(self.law.constants, rc, dre, self.law.constants.rf0 + rc - r) / length \
-            if (self.implicit_spin and h > 0.0) else 0.0
+        # the state's sensitivity to the end-of-step spin rate (d(-Vsx)/dOmega = re; d(-Vsx)/dV = -1), see end_step()
+        re = rolling_radius(self.law.constants, rc, dre, self.law.constants.rf0 + rc - r)
+        dq_dOmega = _lag_gain(decay, h) * re / length if (self.implicit_spin and h > 0.0) else 0.0
         alpha_lag = _lag_step(alpha_lag, Vsy / sa, abs(V) / sa, h)
         # only a braked wheel stops and sticks: the free-rolling car at 1-3 km/h (chapter 5's lowest
         # speeds) keeps its tyre's own forces
@@ -339,13 +346,25 @@ class CarTyre:
             mbs.SetLoadParameter(self._rim_loads[0], "loadVector",
                                  [hub_torque_Nm * a[i] - I_rim * Om_rim * gyro[i] for i in range(3)])
             mbs.SetLoadParameter(self._rim_loads[1], "load", spin_torque_Nm)
-        # Fx at the end of the step: Fx + dFx/dOmega (Omega_end - Omega), whose torque -r Fx about the axle is
-        # a damper r dFx/dOmega on the spin about Omega: in Exudyn's Jacobian, so the Newton iteration takes it
-        damping = r * dFx_dOmega
-        spin += damping * Omega
-        self._implicit = (dq_dOmega, dFx_dOmega, Omega) if dq_dOmega else None
-        if self._spin_damper is not None:
-            mbs.SetObjectParameter(self._spin_damper, "damping", damping)
+        # Fx at the end of the step: Fx + c (re dOmega - dV), c = dFx/dOmega / re, on the spin (torque -r Fx
+        # about the axle) and on the body (along the heading): dampers about the step start's rates, in
+        # Exudyn's Jacobian, so the Newton iteration takes them (see attach(), the module docstring)
+        c = dFx_dOmega / re if self.implicit_speed else 0.0
+        if self._implicit_object is not None:
+            # generalized force -D (qdot - qdot_start) on (contact body x, y, ..., spin): D's rows are the
+            # body force along ex, c (re dOmega - dV), and its torque -r about the axle
+            n, D = self._n_implicit, self._D
+            D[n, n] = r * dFx_dOmega
+            for i in (0, 1):
+                D[i, n] = -c * re * ex[i]
+                D[n, i] = -r * c * ex[i]
+                D[i, 0], D[i, 1] = c * ex[i] * ex[0], c * ex[i] * ex[1]
+            f = self._f
+            for i in (0, 1, n):
+                f[i] = D[i, 0] * v[0] + D[i, 1] * v[1] + D[i, n] * Omega
+            mbs.SetObjectParameter(self._implicit_object, "dampingMatrix", D)
+            mbs.SetObjectParameter(self._implicit_object, "forceVector", f)
+        self._implicit = (dq_dOmega, dFx_dOmega, Omega, c, v, ex, re) if dq_dOmega else None
         if self._loads is not None:
             mbs.SetLoadParameter(self._loads[0], "loadVector", F)
             mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
@@ -363,12 +382,20 @@ class CarTyre:
         the state is the exact exponential update with the end-of-step input (and the loads the spin saw)."""
         if self._implicit is None:
             return
-        dq, dF, Omega = self._implicit
+        dq, dF, Omega, c, v, ex, re = self._implicit
         dOmega = self.spin_rate(mbs) - Omega
-        self.state[0] += dq * dOmega
         o = self.last
+        if c:
+            v1 = mbs.GetNodeOutput(self.wheel_node, _VEL)
+            dv = (float(v1[0]) - v[0], float(v1[1]) - v[1])
+            dV = ex[0] * dv[0] + ex[1] * dv[1]
+            f, dF_body = o["force"], c * (re * dOmega - ex[0] * dv[0] - ex[1] * dv[1])
+            o["force"] = [f[0] + ex[0] * dF_body, f[1] + ex[1] * dF_body, f[2]]
+        else:
+            dV = 0.0
+        self.state[0] += dq * (dOmega - dV / re)
         for k in ("Fx_N", "Fx_lag_N"):
-            o[k] += dF * dOmega
+            o[k] += dF * (dOmega - dV / re)
         o["kappa_lag"] = self.state[0] / self._sigma if self.longitudinal == "contact_law" else self.state[0]
         self._implicit = None
 
@@ -428,13 +455,16 @@ class CarTyre:
             springForceUserFunction=spring, visualization=VCartesian(show=False)))
         f = mbs.CreateForce(itemNumber=c.body, localPosition=[0.0, 0.0, 0.0], show=False)
         m = mbs.CreateTorque(itemNumber=c.body, show=False)
-        spin_marker = self._spin_marker(mbs, c.spin_node)
-        spin = mbs.AddLoad(LoadCoordinate(markerNumber=spin_marker, load=0.0))
+        spin = mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, c.spin_node), load=0.0))
         self._loads = (f, m, spin)
-        # the implicit share of Fx on the spin (advance()): a damper to ground, updated every step
-        ground = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
-        self._spin_damper = mbs.AddObject(ObjectConnectorCoordinateSpringDamper(
-            markerNumbers=[ground, spin_marker], stiffness=0.0, damping=0.0, visualization=VCoordinate(show=False)))
+        # the implicit share of Fx (advance()): a damping matrix on the contact body's x, y and spin,
+        # updated every step (Exudyn's generic ODE2 object: its matrices are its Jacobian)
+        n = len(mbs.GetNode(c.node)["referenceCoordinates"])
+        self._n_implicit, self._D, self._f = n, np.zeros((n + 1, n + 1)), np.zeros(n + 1)
+        zeros = np.zeros((n + 1, n + 1))
+        self._implicit_object = mbs.AddObject(ObjectGenericODE2(
+            nodeNumbers=[c.node, c.spin_node], massMatrix=zeros, stiffnessMatrix=zeros, dampingMatrix=zeros,
+            forceVector=[0.0] * (n + 1), visualization=VGeneric(show=False)))
         if c is not self.rim:
             self._rim_loads = (mbs.CreateTorque(itemNumber=wheel_body, show=False),
                                mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, rim_spin), load=0.0)))
