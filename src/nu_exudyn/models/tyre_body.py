@@ -89,9 +89,9 @@ class TyreBody:
         the body's own modes stable, at the slip relaxation rate V / sigma [1/s]; inf: no bound of its own.
         Both bodies have none now: the rigid ring's ~117 Hz spin / slip mode, which bounded the fully
         staggered update (0.16 ms at 5 km/h, 0.25 ms at 20 km/h; at 1 ms its spin reversed within 0.25 s
-        at 20 km/h, issue 15 item 5), decays on the car at 1 and 5 km/h at 1, 1.25 and 2.5 ms (1.4-3.5 1/s,
-        measured from the rolling start); the spin-only implicit update still grew it at 1 ms (5.4 1/s
-        at 1 km/h). A body whose own loop a staggered part bounds says so here."""
+        at 20 km/h, issue 15 item 5), decays on the car at 1 and 5 km/h at 1, 1.25 and 2.5 ms (1.0-2.1 1/s,
+        measured from the rolling start); with only the spin rate implicit the ring car still diverged at
+        1 km/h and 1 ms. A body whose own loop a staggered part bounds says so here."""
         return float("inf")
 
     # ---- forces ---------------------------------------------------------------------------------

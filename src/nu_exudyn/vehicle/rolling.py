@@ -54,23 +54,26 @@ Fully staggered, Fx lags the spin rate and the wheel-centre speed by a step: a d
 spin / slip loop (u ~ re phi - x over a short time), whose negative damping ~ h bounded the step (the
 wheel's loop: 0.49 ms at 5 km/h; the rigid ring's ~117 Hz spin / slip mode: 0.16 ms at 5 km/h). So the
 longitudinal force's dependence on the END-of-step spin rate Omega and wheel-centre speed V (along the
-heading ex) is implicit (:meth:`CarTyre.advance`): with the lag's exact update x+ = x e^(-lh) + g input,
-g = (1 - e^(-lh)) / l, d(-Vsx)/dOmega = re (the contact law's rolling radius) and d(-Vsx)/dV = -1, the
-end-of-step force is Fx + c (re dOmega - dV), c = CFx g (contact law) or the Magic Formula's slope
-dFx/dkappa' (one extra evaluation) times g / sigma_kappa. It acts on the contact body along ex and, as
-the torque -r Fx, on its spin coordinate: a (non-symmetric) damping matrix about the step start's rates
-on (body x, y, spin), an Exudyn ``ObjectGenericODE2`` whose damping matrix and force vector are set every
-step, so the correction is in Exudyn's Newton Jacobian analytically, with no Python in the iteration
-(``CoordinateSpringDamperExt``'s Jacobian ignores its factors in Exudyn 1.13: 3-10x the Newton
-iterations). After the step (:meth:`CarTyre.end_step`) the slip state, the recorded Fx and the body
-force take the Omega and V reached, so the state stays the exact exponential update with end-of-step
-inputs. The lateral slip, Fy and Mz stay staggered. Measured on the car (growth of the spin oscillation
-from the rolling start): the single-point car rolls stably at 1 ms from 1 km/h on (the fully staggered
-update grew at 0.8 1/s at 2 km/h, 0.2 1/s at 5 km/h); the ring car at 1 and 5 km/h at 1, 1.25 and 2.5 ms
-(its mode decays at 1.4-3.5 1/s); with Omega implicit but V staggered, the ring grew at 5.4 1/s at 1 km/h
-and 1 ms, and the body force lagging the spin torque moved the 20 km/h hub Fx amplitude by 1.6 % at 1 ms
-(0.2 % with both). The standstill fade scales c with the lagged forces (gone at rest, where the stick
-friction takes over); a lift-off has none.
+heading ex) is implicit (:meth:`CarTyre.advance`). The lag's input -Vsx is taken linear over the step
+(first-order hold: the exact update x+ = x e^(-lh) + g in_0 + w1 (in_1 - in_0), g = (1 - e^(-lh)) / l,
+w1 ~ h/2 the end input's weight, :func:`_end_weight`); with d(-Vsx)/dOmega = re (the contact law's
+rolling radius) and d(-Vsx)/dV = -1 the end-of-step force is Fx + c (re dOmega - dV), c = CFx w1
+(contact law) or the Magic Formula's slope dFx/dkappa' (one extra evaluation) times w1 / sigma_kappa.
+It acts on the contact body along ex and, as the torque -r Fx, on its spin coordinate: a (non-symmetric)
+damping matrix about the step start's rates on (body x, y, spin), an Exudyn ``ObjectGenericODE2`` whose
+damping matrix and force vector are set every step, so it is in Exudyn's Newton Jacobian analytically,
+with no Python in the iteration (``CoordinateSpringDamperExt``'s Jacobian ignores its factors in Exudyn
+1.13: 3-10x the Newton iterations). After the step (:meth:`CarTyre.end_step`) the slip state, the
+recorded Fx and the body force take the Omega and V reached, so the state is the exact update for that
+input. The lateral slip, Fy and Mz stay staggered. Measured on the car (growth of the spin oscillation
+from the rolling start, 1.5-3 s): the single-point car at 1 ms decays at 1.2-1.9 1/s at 1, 2 and 5 km/h
+(fully staggered it grew at 0.8 1/s at 2 km/h); the ring car at 1-2.5 ms at 1 and 5 km/h at 1.0-2.1 1/s.
+With only Omega implicit the ring car diverged at 1 km/h and 1 ms, and the body force lagging the spin
+torque moved the 20 km/h hub Fx amplitude by 1.6 % at 1 ms. The end-of-step input instead of the
+first-order hold (w1 = g: backward rather than trapezoidal in the input) was as stable but first order:
+hub Fx 1.4 % (80 km/h) and 1.2 % (150 km/h) off the step/4 result, against 0.3 % and 0.4 %. The
+standstill fade scales c with the lagged forces (gone at rest, where the stick friction takes over); a
+lift-off has none.
 """
 import math
 
@@ -166,6 +169,15 @@ def _lag_gain(decay, h):
     if decay * h < 1e-9:
         return h
     return -math.expm1(-decay * h) / decay
+
+
+def _end_weight(decay, h):
+    """d x(h) / d target_rate(h) of the exact step of dx/dt = target_rate - decay x over h with the input
+    linear over the step (first-order hold): the end-of-step input's weight, h/2 - decay h^2/6 + ..."""
+    lh = decay * h
+    if lh < 1e-3:
+        return h * (0.5 - lh / 6.0 + lh * lh / 24.0)
+    return _lag_gain(decay, h) - (1.0 - math.exp(-lh) * (1.0 + lh)) / (decay * decay * h)
 
 
 def _lag_step(x, target_rate, decay, h):
@@ -283,9 +295,10 @@ class CarTyre:
         else:
             decay, length = abs(V) / sk, sk
         q_x = _lag_step(q_x, minus_vsx / length, decay, h)
-        # the state's sensitivity to the end-of-step spin rate (d(-Vsx)/dOmega = re; d(-Vsx)/dV = -1), see end_step()
+        # the state's sensitivity to the end-of-step spin rate (d(-Vsx)/dOmega = re; d(-Vsx)/dV = -1) with the
+        # input linear over the step, see end_step()
         re = rolling_radius(self.law.constants, rc, dre, self.law.constants.rf0 + rc - r)
-        dq_dOmega = _lag_gain(decay, h) * re / length if (self.implicit_spin and h > 0.0) else 0.0
+        dq_dOmega = _end_weight(decay, h) * re / length if (self.implicit_spin and h > 0.0) else 0.0
         alpha_lag = _lag_step(alpha_lag, Vsy / sa, abs(V) / sa, h)
         # only a braked wheel stops and sticks: the free-rolling car at 1-3 km/h (chapter 5's lowest
         # speeds) keeps its tyre's own forces
@@ -378,8 +391,9 @@ class CarTyre:
         return self.last
 
     def end_step(self, mbs):
-        """After the step converged: the slip state and the recorded Fx with the spin rate reached, so that
-        the state is the exact exponential update with the end-of-step input (and the loads the spin saw)."""
+        """After the step converged: the slip state, the recorded Fx and the body force with the spin rate
+        and wheel-centre speed reached, so that the state is the exact exponential update for the input
+        linear over the step (and the forces those the bodies saw)."""
         if self._implicit is None:
             return
         dq, dF, Omega, c, v, ex, re = self._implicit
