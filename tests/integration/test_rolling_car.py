@@ -238,3 +238,18 @@ def test_a_car_that_does_not_roll_is_a_failed_point_naming_its_spin(monkeypatch)
     monkeypatch.setattr(fv, "rolling_equilibrium", reversed_spin)
     with pytest.raises(RuntimeError, match=r"did not settle to rolling at 80 km/h: front-left spin rate -"):
         straight_run(tyre, named_nonuniformity("runout", tyre), 80.0)
+
+
+@pytest.mark.parametrize("decay", (0.0, 3.0, 300.0, 3000.0))
+def test_lag_weights_are_the_exact_update_of_an_input_linear_over_the_step(decay):
+    """The slip lag's update over h (vehicle.rolling): the start input's weight and the end input's
+    (first-order hold, the implicit share of Fx) against a quadrature of the convolution
+    int_0^h e^(-decay (h - s)) in(s) ds with in(s) linear from in_0 to in_1."""
+    from nu_exudyn.vehicle.rolling import _end_weight, _lag_gain
+    h, n = 1e-3, 20000
+    s = (np.arange(n) + 0.5) * h / n
+    kernel = np.exp(-decay * (h - s)) * h / n
+    w1 = float(np.sum(kernel * s / h))
+    w0 = float(np.sum(kernel * (1.0 - s / h)))
+    assert _end_weight(decay, h) == pytest.approx(w1, rel=1e-6)
+    assert _lag_gain(decay, h) - _end_weight(decay, h) == pytest.approx(w0, rel=1e-6)
