@@ -41,16 +41,6 @@ CARRIER = ("x", "z", "theta")
 #: implicit step, whose numerical damping takes those modes out
 RING_LOCK_N_PER_M = 2.0e7
 RING_LOCK_NM_PER_RAD = 2.0e6
-#: the full car advances the slip states staggered (vehicle.rolling: from the last step's state), which
-#: feeds the ring's coupled spin / longitudinal slip mode (~110 Hz: ring inertia against the stiff
-#: residual contact) a negative damping proportional to the step. Its own damping is the sidewall
-#: dampers' (cx/m + crot/I) plus the slip relaxation V/sigma, so a step is stable below
-#: (cx/m + crot/I + V/sigma) / this gain. MEASURED on the car (radial_vehicle ring, growth rate of the
-#: ~110 Hz content from the rolling start, zero crossing between two steps): 0.34 ms at 5 km/h, 0.40 at
-#: 10, 0.54 at 20, 0.88 at 50 km/h, a straight line in V/sigma with intercept 78 1/s (cx/m + crot/I:
-#: 72) and slope 1 / 2.8e5 s^2. At 1 ms (the equilibrium's earlier step) 5-50 km/h grow: at 20 km/h at
-#: 36 1/s, which reversed the spin within 0.25 s (issue 15 item 5)
-RING_STAGGER_GAIN_PER_S2 = 2.8e5
 
 
 class TyreBody:
@@ -94,9 +84,14 @@ class TyreBody:
         return []
 
     def stagger_limit_s(self, relaxation_rate_per_s: float) -> float:
-        """The largest step [s] at which a staggered slip update (the full car's, vehicle.rolling) keeps
-        the body's own spin / slip mode stable, at the slip relaxation rate V / sigma [1/s]; inf: the
-        contact acts on the carrier (whose own loop the rig bounds)."""
+        """The largest step [s] at which the full car's slip update (vehicle.rolling: staggered, with the
+        longitudinal force's dependence on the end-of-step spin rate and wheel-centre speed implicit) keeps
+        the body's own modes stable, at the slip relaxation rate V / sigma [1/s]; inf: no bound of its own.
+        Both bodies have none now: the rigid ring's ~117 Hz spin / slip mode, which bounded the fully
+        staggered update (0.16 ms at 5 km/h, 0.25 ms at 20 km/h; at 1 ms its spin reversed within 0.25 s
+        at 20 km/h, issue 15 item 5), decays on the car at 1 and 5 km/h at 1, 1.25 and 2.5 ms (1.0-2.1 1/s,
+        measured from the rolling start); with only the spin rate implicit the ring car still diverged at
+        1 km/h and 1 ms. A body whose own loop a staggered part bounds says so here."""
         return float("inf")
 
     # ---- forces ---------------------------------------------------------------------------------
@@ -199,10 +194,6 @@ class RigidRing(TyreBody):
     def decay_rates(self):
         r = self.ring
         return [r.sidewall_cx_Ns_per_m / (2 * r.ring_mass_kg), r.sidewall_crot_Nms_per_rad / (2 * r.ring_Iyy_kgm2)]
-
-    def stagger_limit_s(self, relaxation_rate_per_s):
-        # the mode's own damping: twice the sidewalls' decay rates plus the relaxation (RING_STAGGER_GAIN_PER_S2)
-        return (2.0 * sum(self.decay_rates()) + float(relaxation_rate_per_s)) / RING_STAGGER_GAIN_PER_S2
 
     def attach(self, carrier: WheelCarrier) -> WheelCarrier:
         """A ring body at the wheel centre (mass, tilt inertia; its spin is a ``Node1D`` as the wheel's)

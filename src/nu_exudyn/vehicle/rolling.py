@@ -48,17 +48,45 @@ are advanced once per step, before the implicit step, from the converged state o
 iteration. Done implicitly (ODE1 nodes and user-function loads), Exudyn needs 6-8 Newton iterations
 and a Jacobian per step because loads are not in its Jacobian: 0.16 simulated s per wall s, against
 ~1 staggered. The staggering is first order in the step: the order of the error is shown by a test
-that halves the step (tests/vehicle/test_rolling_car.py).
+that halves the step (tests/integration/test_car_step_halving.py).
+
+Fully staggered, Fx lags the spin rate and the wheel-centre speed by a step: a delayed spring on the
+spin / slip loop (u ~ re phi - x over a short time), whose negative damping ~ h bounded the step (the
+wheel's loop: 0.49 ms at 5 km/h; the rigid ring's ~117 Hz spin / slip mode: 0.16 ms at 5 km/h). So the
+longitudinal force's dependence on the END-of-step spin rate Omega and wheel-centre speed V (along the
+heading ex) is implicit (:meth:`CarTyre.advance`). The lag's input -Vsx is taken linear over the step
+(first-order hold: the exact update x+ = x e^(-lh) + g in_0 + w1 (in_1 - in_0), g = (1 - e^(-lh)) / l,
+w1 ~ h/2 the end input's weight, :func:`_end_weight`); with d(-Vsx)/dOmega = re (the contact law's
+rolling radius) and d(-Vsx)/dV = -1 the end-of-step force is Fx + c (re dOmega - dV), c = CFx w1
+(contact law) or the Magic Formula's slope dFx/dkappa' (one extra evaluation) times w1 / sigma_kappa.
+It acts on the contact body along ex and, as the torque -r Fx, on its spin coordinate: a (non-symmetric)
+damping matrix about the step start's rates on (body x, y, spin), an Exudyn ``ObjectGenericODE2`` whose
+damping matrix and force vector are set every step, so it is in Exudyn's Newton Jacobian analytically,
+with no Python in the iteration (``CoordinateSpringDamperExt``'s Jacobian ignores its factors in Exudyn
+1.13: 3-10x the Newton iterations). After the step (:meth:`CarTyre.end_step`) the slip state, the
+recorded Fx and the body force take the Omega and V reached, so the state is the exact update for that
+input. The lateral slip, Fy and Mz stay staggered. Measured on the car (growth of the spin oscillation
+from the rolling start, 1.5-3 s): the single-point car at 1 ms decays at 1.2-1.9 1/s at 1, 2 and 5 km/h
+(fully staggered it grew at 0.8 1/s at 2 km/h); the ring car at 1-2.5 ms at 1 and 5 km/h at 1.0-2.1 1/s.
+With only Omega implicit the ring car diverged at 1 km/h and 1 ms, and the body force lagging the spin
+torque moved the 20 km/h hub Fx amplitude by 1.6 % at 1 ms. The end-of-step input instead of the
+first-order hold (w1 = g: backward rather than trapezoidal in the input) was as stable but first order:
+hub Fx 1.4 % (80 km/h) and 1.2 % (150 km/h) off the step/4 result, against 0.3 % and 0.4 %. The
+standstill fade scales c with the lagged forces (gone at rest, where the stick friction takes over); a
+lift-off has none.
 """
 import math
 
 import exudyn as exu
+import numpy as np
 from exudyn.itemInterface import (LoadCoordinate, MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition,
-                                  Node1D, ObjectConnectorCartesianSpringDamper, ObjectRotationalMass1D,
+                                  Node1D, ObjectConnectorCartesianSpringDamper,
+                                  ObjectGenericODE2, ObjectRotationalMass1D,
                                   VObjectConnectorCartesianSpringDamper as VCartesian,
+                                  VObjectGenericODE2 as VGeneric,
                                   VObjectRotationalMass1D as VRotor)
 
-from ..models.contact import contact_core
+from ..models.contact import contact_core, rolling_radius
 from ..models.lateral_contact import LateralLaw
 from ..models.magic_formula import MagicFormulaTyre
 from ..models.tyre_body import TyreBody, WheelCarrier
@@ -83,6 +111,10 @@ STANDSTILL_SPEED_MPS = 1.0
 #: ASSUMED slip speed [m/s] over which the standstill friction rises to mu Fz (regularised Coulomb
 #: friction: a car held by it creeps at most this fast under a push of its full friction)
 STANDSTILL_CREEP_MPS = 0.01
+
+#: kappa' step [-] of the Magic Formula's slope dFx/dkappa' (one extra evaluation a step; the slip of
+#: straight running is ~1e-3, the force peak's ~0.1)
+_SLOPE_STEP = 1e-5
 
 _POS, _VEL = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity
 _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
@@ -132,12 +164,27 @@ def brake_torque(capacity_Nm, rel_spin_radps, hold_Nm, stick_spin_radps=BRAKE_ST
     return -cap * math.tanh(rel_spin_radps / BRAKE_SPIN_SCALE_RADPS)
 
 
+def _lag_gain(decay, h):
+    """d x(h) / d target_rate of the exact step of dx/dt = target_rate - decay x over h: (1 - e^(-decay h)) / decay."""
+    if decay * h < 1e-9:
+        return h
+    return -math.expm1(-decay * h) / decay
+
+
+def _end_weight(decay, h):
+    """d x(h) / d target_rate(h) of the exact step of dx/dt = target_rate - decay x over h with the input
+    linear over the step (first-order hold): the end-of-step input's weight, h/2 - decay h^2/6 + ..."""
+    lh = decay * h
+    if lh < 1e-3:
+        return h * (0.5 - lh / 6.0 + lh * lh / 24.0)
+    return _lag_gain(decay, h) - (1.0 - math.exp(-lh) * (1.0 + lh)) / (decay * decay * h)
+
+
 def _lag_step(x, target_rate, decay, h):
     """Exact step of dx/dt = target_rate - decay x over h with frozen inputs (decay >= 0)."""
     if decay * h < 1e-9:
         return x + target_rate * h
-    e = math.exp(-decay * h)
-    return x * e + target_rate / decay * (1.0 - e)
+    return x * math.exp(-decay * h) + target_rate * _lag_gain(decay, h)
 
 
 def mounting(corner: str):
@@ -189,6 +236,13 @@ class CarTyre:
         self._mu = None                   # see _friction()
         self._stick_step = None           # standstill friction of this step, see standstill_friction()
         self.braked = False               # a brake acts on the wheel this step (set by the car's brakes)
+        #: the longitudinal force's dependence on the end-of-step spin rate implicit (see :meth:`advance`);
+        #: False: the purely staggered update (kept to show what it does at a step beyond its limit)
+        self.implicit_spin = True
+        #: and its dependence on the end-of-step wheel-centre speed, on the body too (False: on the spin only)
+        self.implicit_speed = True
+        self._implicit_object = self._n_implicit = self._D = self._f = None    # carrying them: see attach()
+        self._implicit = None             # what end_step() needs of the step (see advance())
 
     def spin_angle(self, mbs) -> float:
         """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
@@ -237,21 +291,36 @@ class CarTyre:
         Fz_s = max(Fz, 1.0)
         sk, sa = self.mf.relaxation_lengths(Fz_s, gamma)
         if contact_law:
-            q_x = _lag_step(q_x, minus_vsx, abs(V) / self._sigma, h)
+            decay, length = abs(V) / self._sigma, 1.0
         else:
-            q_x = _lag_step(q_x, minus_vsx / sk, abs(V) / sk, h)
+            decay, length = abs(V) / sk, sk
+        q_x = _lag_step(q_x, minus_vsx / length, decay, h)
+        # the state's sensitivity to the end-of-step spin rate (d(-Vsx)/dOmega = re; d(-Vsx)/dV = -1) with the
+        # input linear over the step, see end_step()
+        re = rolling_radius(self.law.constants, rc, dre, self.law.constants.rf0 + rc - r)
+        dq_dOmega = _end_weight(decay, h) * re / length if (self.implicit_spin and h > 0.0) else 0.0
         alpha_lag = _lag_step(alpha_lag, Vsy / sa, abs(V) / sa, h)
         # only a braked wheel stops and sticks: the free-rolling car at 1-3 km/h (chapter 5's lowest
         # speeds) keeps its tyre's own forces
         w_stick = standstill_weight(V) if self.braked else 0.0
         if w_stick > 0.0:
             # the slips left from before the stop relax as at VXLOW (no deflection stored at rest)
-            q_x *= math.exp(-w_stick * STANDSTILL_SPEED_MPS * h / (self._sigma if contact_law else sk))
+            stick_decay = math.exp(-w_stick * STANDSTILL_SPEED_MPS * h / (self._sigma if contact_law else sk))
+            q_x *= stick_decay
+            dq_dOmega *= stick_decay
             alpha_lag *= math.exp(-w_stick * STANDSTILL_SPEED_MPS * h / sa)
         self.state = [q_x, alpha_lag]
         kappa_lag = q_x / self._sigma if contact_law else q_x
         Fx_mf, Fy, Mz = self.mf.forces(kappa_lag, alpha_lag, gamma, Fz, V)
         Fx = self.law.constants.CFx * q_x if contact_law else Fx_mf
+        if dq_dOmega == 0.0 or Fz <= 0.0:
+            dFx_dOmega = 0.0
+        elif contact_law:
+            dFx_dOmega = self.law.constants.CFx * dq_dOmega
+        else:
+            # the Magic Formula's slope dFx/dkappa' at this slip (saturating, negative beyond the peak)
+            dk = _SLOPE_STEP
+            dFx_dOmega = (self.mf.forces(kappa_lag + dk, alpha_lag, gamma, Fz, V)[0] - Fx_mf) / dk * dq_dOmega
         fy_nu = mz_nu = 0.0
         if self._lateral:
             # phi: the spin angle (0 when the in-plane part is uniform, so read it here)
@@ -260,6 +329,7 @@ class CarTyre:
             Fy, Mz = Fy + fy_nu, Mz + mz_nu
         if w_stick > 0.0:
             Fx, Fy, Mz = ((1.0 - w_stick) * f for f in (Fx, Fy, Mz))
+            dFx_dOmega *= 1.0 - w_stick
             self._stick_step = (w_stick, ex, ey, r, self._friction(Fz) * max(Fz, 0.0))
         else:
             self._stick_step = None
@@ -289,6 +359,25 @@ class CarTyre:
             mbs.SetLoadParameter(self._rim_loads[0], "loadVector",
                                  [hub_torque_Nm * a[i] - I_rim * Om_rim * gyro[i] for i in range(3)])
             mbs.SetLoadParameter(self._rim_loads[1], "load", spin_torque_Nm)
+        # Fx at the end of the step: Fx + c (re dOmega - dV), c = dFx/dOmega / re, on the spin (torque -r Fx
+        # about the axle) and on the body (along the heading): dampers about the step start's rates, in
+        # Exudyn's Jacobian, so the Newton iteration takes them (see attach(), the module docstring)
+        c = dFx_dOmega / re if self.implicit_speed else 0.0
+        if self._implicit_object is not None:
+            # generalized force -D (qdot - qdot_start) on (contact body x, y, ..., spin): D's rows are the
+            # body force along ex, c (re dOmega - dV), and its torque -r about the axle
+            n, D = self._n_implicit, self._D
+            D[n, n] = r * dFx_dOmega
+            for i in (0, 1):
+                D[i, n] = -c * re * ex[i]
+                D[n, i] = -r * c * ex[i]
+                D[i, 0], D[i, 1] = c * ex[i] * ex[0], c * ex[i] * ex[1]
+            f = self._f
+            for i in (0, 1, n):
+                f[i] = D[i, 0] * v[0] + D[i, 1] * v[1] + D[i, n] * Omega
+            mbs.SetObjectParameter(self._implicit_object, "dampingMatrix", D)
+            mbs.SetObjectParameter(self._implicit_object, "forceVector", f)
+        self._implicit = (dq_dOmega, dFx_dOmega, Omega, c, v, ex, re) if dq_dOmega else None
         if self._loads is not None:
             mbs.SetLoadParameter(self._loads[0], "loadVector", F)
             mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
@@ -300,6 +389,29 @@ class CarTyre:
                      "kappa_kinematic": minus_vsx / abs(V) if abs(V) > 0.1 else 0.0, "spin_axis": a, "M_axle_Nm": M_axle,
                      "hub_omega_axle_radps": _dot(w, a)}
         return self.last
+
+    def end_step(self, mbs):
+        """After the step converged: the slip state, the recorded Fx and the body force with the spin rate
+        and wheel-centre speed reached, so that the state is the exact exponential update for the input
+        linear over the step (and the forces those the bodies saw)."""
+        if self._implicit is None:
+            return
+        dq, dF, Omega, c, v, ex, re = self._implicit
+        dOmega = self.spin_rate(mbs) - Omega
+        o = self.last
+        if c:
+            v1 = mbs.GetNodeOutput(self.wheel_node, _VEL)
+            dv = (float(v1[0]) - v[0], float(v1[1]) - v[1])
+            dV = ex[0] * dv[0] + ex[1] * dv[1]
+            f, dF_body = o["force"], c * (re * dOmega - ex[0] * dv[0] - ex[1] * dv[1])
+            o["force"] = [f[0] + ex[0] * dF_body, f[1] + ex[1] * dF_body, f[2]]
+        else:
+            dV = 0.0
+        self.state[0] += dq * (dOmega - dV / re)
+        for k in ("Fx_N", "Fx_lag_N"):
+            o[k] += dF * (dOmega - dV / re)
+        o["kappa_lag"] = self.state[0] / self._sigma if self.longitudinal == "contact_law" else self.state[0]
+        self._implicit = None
 
     def standstill_friction(self, mbs, velocity):
         """World (Fx, Fy) [N] on the contact body's centre at low speed (:data:`STANDSTILL_SPEED_MPS`):
@@ -359,6 +471,14 @@ class CarTyre:
         m = mbs.CreateTorque(itemNumber=c.body, show=False)
         spin = mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, c.spin_node), load=0.0))
         self._loads = (f, m, spin)
+        # the implicit share of Fx (advance()): a damping matrix on the contact body's x, y and spin,
+        # updated every step (Exudyn's generic ODE2 object: its matrices are its Jacobian)
+        n = len(mbs.GetNode(c.node)["referenceCoordinates"])
+        self._n_implicit, self._D, self._f = n, np.zeros((n + 1, n + 1)), np.zeros(n + 1)
+        zeros = np.zeros((n + 1, n + 1))
+        self._implicit_object = mbs.AddObject(ObjectGenericODE2(
+            nodeNumbers=[c.node, c.spin_node], massMatrix=zeros, stiffnessMatrix=zeros, dampingMatrix=zeros,
+            forceVector=[0.0] * (n + 1), visualization=VGeneric(show=False)))
         if c is not self.rim:
             self._rim_loads = (mbs.CreateTorque(itemNumber=wheel_body, show=False),
                                mbs.AddLoad(LoadCoordinate(markerNumber=self._spin_marker(mbs, rim_spin), load=0.0)))
@@ -369,7 +489,7 @@ class CarTyre:
 
     def set_initial_state(self, mbs, wheel_coordinates, Fz_N, speed_mps, Omega):
         """Spin coordinates at Omega, a separate contact body where the body puts it."""
-        self._stick_step = None
+        self._stick_step = self._implicit = None
         for node in {self.rim.spin_node, self.spin_node}:
             mbs.SetNodeParameter(node, "initialCoordinates", [0.0])
             mbs.SetNodeParameter(node, "initialVelocities", [float(Omega)])
