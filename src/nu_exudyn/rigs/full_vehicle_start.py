@@ -382,8 +382,9 @@ def shooting_step(car, twin, N: np.ndarray, before, after, T: float, layout, map
     r = N.shape[0]
     q, v = q1 + mapping.onto_car(N.T @ delta[:r]), v1 + mapping.onto_car(N.T @ delta[r:2 * r])
     # the slip states are left as the run ended them: they follow the wheel within sigma / V, and the
-    # car's staggered slip update is not the twin's continuous one at low speed (correcting them, the
-    # first check after the step at 10 km/h missed by 3.4 % on hub Fx; left alone, 1.2 %)
+    # car's slip update (staggered but for Fx's implicit share, vehicle.rolling) is not the twin's
+    # continuous one at low speed (measured when it was fully staggered: correcting them, the first check
+    # after the step at 10 km/h missed by 3.4 % on hub Fx; left alone, 1.2 %)
     tyres = dict(after.tyres)
     system = (q, v) + tuple(np.array(x, float) for x in after.system[2:])
     return onto_constraints(car.mbs, replace(after, system=system, tyres=tyres))
