@@ -180,3 +180,20 @@ def test_the_figure_of_a_table_with_failed_points_is_kept_as_the_table_is(tmp_pa
     again = _run(two_studies[:1], tmp_path)
     assert drawn == (["t-bias", "t-bias"] if redrawn else ["t-bias"])
     assert (tmp_path / "out" / "t-bias" / "data.csv").read_text() == again[0].df.to_csv(index=False)
+
+
+def test_a_table_with_empty_text_columns_comes_back_as_it_was(tmp_path):
+    """An all-empty text column (a manoeuvre's ``variant``) and a key column come back as strings, not
+    NaN floats: the report's summary of a long table grouped by them lost every row from the cache."""
+    from nu_exudyn.report.columns import summarise_long
+    df = pd.DataFrame({"tyre": ["t"] * 3, "load_state": ["unloaded"] * 3, "variant": ["", "", ""],
+                       "status": ["ok"] * 3, "error": ["", "", ""], "quantity": ["a", "a", "b"],
+                       "x": [0.0, 1.0, float("nan")], "y": [1.0, 2.0, 3.0], "unit": ["m", "m", "s"],
+                       "note": ["x", None, "y"]})
+    cache = ResultCache(tmp_path)
+    cache.put("k" * 16, df, {"study": "s"})
+    back, _ = cache.get("k" * 16)
+    pd.testing.assert_frame_equal(back.drop(columns="note"), df.drop(columns="note"), check_exact=True)
+    assert back["note"].isna().tolist() == [False, True, False]     # a column with a real gap keeps it
+    pd.testing.assert_frame_equal(summarise_long(back), summarise_long(df))
+    assert len(summarise_long(back)) == 2

@@ -132,8 +132,9 @@ class ResultCache:
             meta = json.loads((folder / "meta.json").read_text())
             raw = (folder / "data.csv").read_bytes()
             problem = _damage(meta, raw)
+            text = _text_columns_of(meta)
             if problem is None:
-                df = pd.read_csv(io.BytesIO(raw), dtype={c: str for c in TEXT_COLUMNS})
+                df = pd.read_csv(io.BytesIO(raw), dtype={c: str for c in text})
                 if len(df) != meta["rows"]:
                     problem = f"{len(df)} rows, {meta['rows']} recorded"
         except (OSError, ValueError, TypeError, KeyError) as exc:
@@ -143,7 +144,7 @@ class ResultCache:
             study = meta.get("study", "?") if isinstance(meta, dict) else "?"
             self.warn(f"cache: entry {key[:12]} of study {study} is damaged ({problem}): discarded, recomputing")
             return None
-        for col in TEXT_COLUMNS:
+        for col in text:
             if col in df:
                 df[col] = df[col].fillna("")
         return df, meta
@@ -152,7 +153,21 @@ class ResultCache:
         with atomic_dir(self._dir(key)) as tmp:
             df.to_csv(tmp / "data.csv", index=False)
             digest = hashlib.sha256((tmp / "data.csv").read_bytes()).hexdigest()
-            write_json(tmp / "meta.json", {**meta, "key": key, "rows": len(df), "data_sha256": digest})
+            write_json(tmp / "meta.json", {**meta, "key": key, "rows": len(df), "data_sha256": digest,
+                                           "text_columns": _text_columns(df)})
+
+
+def _text_columns(df: pd.DataFrame) -> list:
+    """The columns of strings only (no missing values): the CSV writes their "" as nothing, which would
+    come back as NaN (an all-empty ``variant`` as a float column, whose NaN keys a groupby then drops)."""
+    return [c for c in df.columns if (df[c].dtype == object or pd.api.types.is_string_dtype(df[c]))
+            and df[c].map(lambda v: isinstance(v, str)).all()]
+
+
+def _text_columns_of(meta) -> tuple:
+    """:data:`TEXT_COLUMNS` and the text columns the entry recorded."""
+    cols = meta.get("text_columns") if isinstance(meta, dict) else None
+    return TEXT_COLUMNS + tuple(c for c in (cols if isinstance(cols, list) else ()) if c not in TEXT_COLUMNS)
 
 
 def _damage(meta: dict, raw: bytes):
