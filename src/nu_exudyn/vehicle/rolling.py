@@ -115,6 +115,11 @@ STANDSTILL_CREEP_MPS = 0.01
 #: kappa' step [-] of the Magic Formula's slope dFx/dkappa' (one extra evaluation a step; the slip of
 #: straight running is ~1e-3, the force peak's ~0.1)
 _SLOPE_STEP = 1e-5
+#: a slope is reused while kappa' and alpha' stay within this of where it was taken, the camber within
+#: ten times it [rad] and Fz within this share: the slope only sets the gain of Fx's implicit share within
+#: a step (the force itself is the Magic Formula's at the state), and the extra evaluation every step of
+#: the three uniform tyres was 15 % of the car's step in straight running, where it changes by < 1e-3
+_SLOPE_REUSE = 1e-4
 
 _POS, _VEL = exu.OutputVariableType.Position, exu.OutputVariableType.Velocity
 _ROT, _OMEGA = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
@@ -243,6 +248,7 @@ class CarTyre:
         self.implicit_speed = True
         self._implicit_object = self._n_implicit = self._D = self._f = None    # carrying them: see attach()
         self._implicit = None             # what end_step() needs of the step (see advance())
+        self._slope = None                # (kappa', alpha', gamma, Fz, dFx/dkappa') last taken: _mf_slope()
 
     def spin_angle(self, mbs) -> float:
         """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
@@ -319,8 +325,7 @@ class CarTyre:
             dFx_dOmega = self.law.constants.CFx * dq_dOmega
         else:
             # the Magic Formula's slope dFx/dkappa' at this slip (saturating, negative beyond the peak)
-            dk = _SLOPE_STEP
-            dFx_dOmega = (self.mf.forces(kappa_lag + dk, alpha_lag, gamma, Fz, V)[0] - Fx_mf) / dk * dq_dOmega
+            dFx_dOmega = self._mf_slope(kappa_lag, alpha_lag, gamma, Fz, V, Fx_mf) * dq_dOmega
         fy_nu = mz_nu = 0.0
         if self._lateral:
             # phi: the spin angle (0 when the in-plane part is uniform, so read it here)
@@ -389,6 +394,16 @@ class CarTyre:
                      "kappa_kinematic": minus_vsx / abs(V) if abs(V) > 0.1 else 0.0, "spin_axis": a, "M_axle_Nm": M_axle,
                      "hub_omega_axle_radps": _dot(w, a)}
         return self.last
+
+    def _mf_slope(self, kappa, alpha, gamma, Fz, V, Fx):
+        """dFx/dkappa' of the Magic Formula here [N]: one extra evaluation, reused within :data:`_SLOPE_REUSE`."""
+        k = self._slope
+        if (k is not None and abs(kappa - k[0]) <= _SLOPE_REUSE and abs(alpha - k[1]) <= _SLOPE_REUSE
+                and abs(gamma - k[2]) <= 10.0 * _SLOPE_REUSE and abs(Fz - k[3]) <= _SLOPE_REUSE * abs(k[3])):
+            return k[4]
+        slope = (self.mf.forces(kappa + _SLOPE_STEP, alpha, gamma, Fz, V)[0] - Fx) / _SLOPE_STEP
+        self._slope = (kappa, alpha, gamma, Fz, slope)
+        return slope
 
     def end_step(self, mbs):
         """After the step converged: the slip state, the recorded Fx and the body force with the spin rate
