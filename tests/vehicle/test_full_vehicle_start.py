@@ -24,11 +24,15 @@ SLOW = ((5.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS), (10.0, fv.EQUILIBRIUM_
 RING_REDUCED = ((150.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),)
 RING_SLOW = ((20.0, fv.EQUILIBRIUM_SETTLE_S, fv.POLISH_ROUNDS),)
 AMPLITUDE_TOL = 0.01
+#: the slow tests' reference: the equilibrium start run to this periodicity (the car's floor at 40 km/h is
+#: ~0.14 %): two states each within the 1 % rule of it can be 2 % apart (40 km/h: -0.5 % and +0.6 %)
+REFERENCE_TOL = 0.003
 
 
-def _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="single_point"):
+def _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="single_point", reference=False):
     """Both starts converge to the 1 % rule; the amplitudes (half peak-to-peak and first harmonic) of
-    hub Fz and Fx then agree within 1 %. The twin start needs no more revolutions than the equilibrium's."""
+    hub Fz and Fx then agree within 1 % (``reference``: each within 1 % of the equilibrium start's run to
+    :data:`REFERENCE_TOL`). The twin start needs no more revolutions than the equilibrium's."""
     monkeypatch.setattr(fv, "POLISH_ROUNDS", rounds)
     fv._EQUILIBRIA.clear()
     tyre = load_tyre(TYRE)
@@ -37,8 +41,12 @@ def _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="s
     new = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="twin", tyre_model=tyre_model)
     for row in (old, new):
         assert row["converged"] and row["periodicity_error"] <= fv.PERIODIC_TOL
+    ref = fv.straight_run(tyre, nu, speed_kmh, settle_s=settle_s, start="equilibrium", tyre_model=tyre_model,
+                          tolerance=REFERENCE_TOL) if reference else old
+    assert ref["converged"]
     for col in ("Fz_amp_N", "Fx_amp_N", "Fz_h1_N", "Fx_h1_N"):
-        assert new[col] == pytest.approx(old[col], rel=AMPLITUDE_TOL), col
+        assert new[col] == pytest.approx(ref[col], rel=AMPLITUDE_TOL), col
+        assert old[col] == pytest.approx(ref[col], rel=AMPLITUDE_TOL), col
     assert new["simulated_s"] <= old["simulated_s"] + 1e-9
     fv._EQUILIBRIA.clear()
 
@@ -51,7 +59,7 @@ def test_twin_start_reaches_the_equilibrium_starts_amplitudes(speed_kmh, settle_
 @pytest.mark.slow
 @pytest.mark.parametrize("speed_kmh, settle_s, rounds", SLOW)
 def test_twin_start_reaches_the_equilibrium_starts_amplitudes_slow(speed_kmh, settle_s, rounds, monkeypatch):
-    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch)
+    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, reference=True)
 
 
 @pytest.mark.parametrize("speed_kmh, settle_s, rounds", RING_REDUCED)
@@ -62,7 +70,7 @@ def test_ring_twin_start_reaches_the_equilibrium_starts_amplitudes(speed_kmh, se
 @pytest.mark.slow
 @pytest.mark.parametrize("speed_kmh, settle_s, rounds", RING_SLOW)
 def test_ring_twin_start_reaches_the_equilibrium_starts_amplitudes_slow(speed_kmh, settle_s, rounds, monkeypatch):
-    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="rigid_ring")
+    _same_periodic_state(speed_kmh, settle_s, rounds, monkeypatch, tyre_model="rigid_ring", reference=True)
 
 
 def test_twin_start_meets_the_constraints(monkeypatch):
