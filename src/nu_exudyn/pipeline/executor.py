@@ -60,9 +60,11 @@ def retried(row) -> bool:
 
 
 def any_retried(df) -> bool:
-    """Has a table (status/error columns) a row that :func:`retried` would retry?"""
-    failed = df[df["status"] == "failed"] if "status" in df else df.iloc[:0]
-    return bool(len(failed)) and bool(failed["error"].astype(str).str.startswith(RETRIED_FAILURES).any())
+    """Has a table (status/error columns) a row that :func:`retried` would retry? (Its failed rows only
+    are looked at: a table of 100k ok rows costs no row-by-row pass.)"""
+    if "status" not in df:
+        return False
+    return any(retried(r) for r in df[df["status"] == "failed"].to_dict("records"))
 
 
 def _timeout_row(limit_s: float) -> dict:
