@@ -253,7 +253,8 @@ def periodic_offsets(twin, N: np.ndarray, nonuniformity, phi: float, mapping: "T
     """(dq, dq', ds) of the twin's periodic response at wheel angle ``phi`` [rad] (module docstring), in
     the twin's coordinates, or with ``mapping`` in its car's (``corner``: the non-uniform tyre's index,
     whose contact force the twin outputs and a tyre body of its own carries)."""
-    from ..vehicle.linear_car import OUTPUTS
+    from ..vehicle.linear_car import INPUTS, OUTPUTS
+    drc, body_Fx, body_Fz, body_My = (INPUTS.index(k) for k in ("drc", "body_Fx", "body_Fz", "body_My"))
     n = N.shape[1] if mapping is None else mapping.n_car
     m = twin.Ss.shape[0]
     q, q_t, s = np.zeros(n), np.zeros(n), np.zeros(m)
@@ -266,10 +267,10 @@ def periodic_offsets(twin, N: np.ndarray, nonuniformity, phi: float, mapping: "T
             if mapping.bodies:
                 # the contact force (eq. 4.6 Fx = CFx u, the twin's contact Fz, eq. 4.11 My = -r Fx - Fz
                 # drc/dphi) plus the body load, which acts on the body that carries the tread
-                Fx = mapping.twin_CFx[corner] * sk[2 * corner] + wk[4]
+                Fx = mapping.twin_CFx[corner] * sk[2 * corner] + wk[body_Fx]
                 Fz = ((twin.Yq + 1j * omega * twin.Yv - omega ** 2 * twin.Ya) @ ek + twin.Ys @ sk
-                      + twin.Yw @ wk)[contact_Fz] + wk[5]
-                My = -twin.r0_m * (Fx - wk[4]) - twin.static_Fz_N * wk[1] + wk[6]
+                      + twin.Yw @ wk)[contact_Fz] + wk[body_Fz]
+                My = -twin.r0_m * (Fx - wk[body_Fx]) - twin.static_Fz_N * wk[drc] + wk[body_My]
                 dq_k = mapping.body_phasors(dq_k, omega, {corner: (Fx, Fz, My)})
             sk = sk * mapping.slip_scale
         turn = np.exp(1j * k * phi)

@@ -418,7 +418,7 @@ class CarTyre:
             v1 = mbs.GetNodeOutput(self.wheel_node, _VEL)
             dv = (float(v1[0]) - v[0], float(v1[1]) - v[1])
             dV = ex[0] * dv[0] + ex[1] * dv[1]
-            f, dF_body = o["force"], c * (re * dOmega - ex[0] * dv[0] - ex[1] * dv[1])
+            f, dF_body = o["force"], c * (re * dOmega - dV)
             o["force"] = [f[0] + ex[0] * dF_body, f[1] + ex[1] * dF_body, f[2]]
         else:
             dV = 0.0
