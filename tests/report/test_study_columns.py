@@ -32,11 +32,18 @@ def test_required_columns(quick_report):
 
 def test_chapter5_rows_cover_both_models_and_tyres(quick_report):
     out, _ = quick_report
-    df = pd.read_csv(out / "ch5-phase" / "data.csv")
+    df = pd.read_csv(out / "ch5-runout" / "data.csv")
     assert set(df["model"]) == {"fixed_axle", "quarter_car", "full_vehicle", "full_vehicle_twin"}
     assert set(df["tyre_model"]) == {"single_point", "rigid_ring"}
     assert set(df[df["model"] == "full_vehicle"]["tyre_model"]) == {"single_point", "rigid_ring"}   # issue 15
+    # the phase study runs the thesis's full car (section 5.5) and the fixed axle, both tyre bodies
+    df = pd.read_csv(out / "ch5-phase" / "data.csv")
+    assert set(df["model"]) == {"fixed_axle", "full_vehicle", "full_vehicle_twin"}
+    assert set(df[df["model"] == "full_vehicle"]["tyre_model"]) == {"single_point", "rigid_ring"}
+    assert set(df[df["model"] == "fixed_axle"]["tyre_model"]) == {"single_point", "rigid_ring"}
     assert len(set(df["phase_rad"].round(6))) == 4
+    html = (out / "index.html").read_text()
+    assert "the quarter car is not run in this study" in html
 
 
 def test_ring_rows_compared_between_the_cars():

@@ -184,6 +184,9 @@ def chapter5(df, study, summary):
 
 
 def chapter5_note(study) -> list[str]:
-    """Caption words for what the figure draws beyond the table: the stand-in profile."""
-    return [f"the top panel draws the '{name}' profile the study runs on, a stand-in for thesis {fig} (the "
+    """Caption words for what the figure draws beyond the table: the stand-in profile, and why the study
+    runs fewer models than the chapter's others (``studies.definitions.SCOPE_NOTES``)."""
+    from ..studies.definitions import SCOPE_NOTES
+    scope = [SCOPE_NOTES[study.name]] if study.name in SCOPE_NOTES else []
+    return scope + [f"the top panel draws the '{name}' profile the study runs on, a stand-in for thesis {fig} (the "
             f"thesis prints that figure, not its numbers), {scaled}" for name, fig, _, _, scaled in stand_in(study)]

@@ -257,8 +257,8 @@ def _phases(tables):
     for model, tm in _pairs(ph, runout, stiff):
         for cid, (df, phase) in {"d2": (ph, ANTI_PHASE_RAD), "d3": (runout, None), "d4": (stiff, None)}.items():
             rid = D_REFERENCE[cid]
-            if rid not in ref:
-                continue
+            if rid not in ref or (model, tm) not in _pairs(df):
+                continue          # a model the study does not run (ch5-phase: no quarter car) has no row
             value = _band_max(_curve(df, model, tm, "Fz_amp_N", phase), *BAND_KMH) if len(df) else float("nan")
             rows.append(_row(cid, model, tm, "max Fz amplitude 80-120 km/h [N]", value, ref[rid], "~", unit="N",
                              ref_id=rid, detail=_tuned_note(model)))

@@ -87,9 +87,20 @@ _CH5_MODELS = ("fixed_axle", "quarter_car", "full_vehicle")
 _TYRE_MODELS = ("single_point", "rigid_ring")
 
 
-def _ch5(name, figure, title, names, phases=(None,), speeds=_CH5_SPEEDS_COARSE):
+# the phase study (thesis section 5.5, p. 65: "Only the full vehicle model has been used for the following
+# simulations") runs the full car as the thesis did, and the fixed axle for what a uniformity machine
+# measures of the combination; the quarter car, which the thesis did not run there, is left out (it was
+# 40 % of the study's CPU: 576 of its 712 points were the in-plane rigs')
+_CH5_PHASE_MODELS = ("fixed_axle", "full_vehicle")
+#: why a chapter-5 study runs fewer models than the chapter's (the figure's caption says it)
+SCOPE_NOTES = {"ch5-phase": "the quarter car is not run in this study: the thesis's section 5.5 (p. 65) used "
+                            "only the full vehicle; the fixed axle is kept for what a uniformity machine "
+                            "measures of the combination"}
+
+
+def _ch5(name, figure, title, names, phases=(None,), speeds=_CH5_SPEEDS_COARSE, models=_CH5_MODELS):
     return Study(name=name, figure=figure, title=title, kind="chapter5", tyre="radial_vehicle",
-                 models=_CH5_MODELS, tyre_models=_TYRE_MODELS, nonuniformity_names=names, phases_rad=phases,
+                 models=models, tyre_models=_TYRE_MODELS, nonuniformity_names=names, phases_rad=phases,
                  speeds_kmh=speeds, quick_speeds_kmh=_CH5_QUICK)
 _QUICK_SPEEDS = (5.0, 10.0, 20.0, 30.0, 40.0, 60.0, 80.0, 100.0, 120.0, 150.0)
 
@@ -148,7 +159,8 @@ STUDIES = {s.name: s for s in [
     _ch5("ch5-peak", "Fig. 5.9", "Measured 'peak' profile (stand-in) scaled to 180 N", ("peak",)),
     _ch5("ch5-harmonic", "Fig. 5.12", "Measured 'harmonic' profile (stand-in) scaled to 180 N", ("harmonic",)),
     _ch5("ch5-phase", "Fig. 5.14", "Runout 0.9 mm + stiffness variation (180 N) at phase theta",
-         ("runout+stiffness",), phases=(0.0, 1.5707963267948966, 3.141592653589793, 4.71238898038469)),
+         ("runout+stiffness",), phases=(0.0, 1.5707963267948966, 3.141592653589793, 4.71238898038469),
+         models=_CH5_PHASE_MODELS),
     Study(name="ch5-accelerations", figure="Figs. 5.5, 5.7, 5.10, 5.13, 5.15",
           title="Full car: chassis and steering-rack accelerations, ISO 2631-1 weighted comfort values",
           kind="ch5_accelerations", tyre="radial_vehicle", models=("full_vehicle",),

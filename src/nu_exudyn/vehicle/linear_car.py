@@ -343,9 +343,18 @@ class LinearCar:
 
     # ---- the twin at a speed ----
     def at_speed(self, speed_kmh: float) -> TwinAtSpeed:
+        """The twin linearised at a speed, once per speed: it does not depend on the non-uniformity, and
+        every chapter-5 study, phase and the steering-wheel rows ask for the same speeds (the five
+        chapter-5 studies linearised 180 times for 30 speeds, ~0.06 s each, in the report's main process)."""
         V = float(speed_kmh) / 3.6
         if not (math.isfinite(V) and V > 0.0):
             raise ValueError(f"speed_kmh must be > 0 for the rolling twin, got {speed_kmh!r}")
+        memo = self.__dict__.setdefault("_at_speed", {})
+        if V not in memo:
+            memo[V] = self._linearised(V)
+        return memo[V]
+
+    def _linearised(self, V: float) -> TwinAtSpeed:
         car, mbs, n = self.car, self.mbs, self.n
         car._set_initial_state(V)
         self._solver.InitializeSolver(mbs, self.ss)
@@ -429,9 +438,12 @@ class LinearCar:
 
     def named_modes(self, twin: TwinAtSpeed) -> dict:
         """The twin's undamped modes named as the eigen-analysis names them (body bounce, pitch, roll,
-        front/rear wheel hop) [Hz]."""
-        f, vec = twin.undamped_modes()
-        return named_frequencies(self.car.fv, f, self.N.T @ vec, self.M)
+        front/rear wheel hop) [Hz]; once per twin (a copy: the caller may add to it)."""
+        memo = self.__dict__.setdefault("_named_modes", {})
+        if id(twin) not in memo:
+            f, vec = twin.undamped_modes()
+            memo[id(twin)] = (twin, named_frequencies(self.car.fv, f, self.N.T @ vec, self.M))
+        return dict(memo[id(twin)][1])
 
 
 def effect_inputs(effect_or_nonuniformity, Omega0: float, r0_m: float) -> dict:
