@@ -1,8 +1,10 @@
 """The full car's step from the physics (rigs/full_vehicle.car_step, issue 15 item 3): halving it moves
-the hub force amplitudes by < 2 % for every catalogue non-uniformity type at 10, 80 and 150 km/h.
+the hub force amplitudes by < 2 % for every catalogue non-uniformity type at 10, 40, 80 and 150 km/h, on
+the single-point tyre and on the rigid ring.
 
-The grid is ``slow`` (``pytest -m slow -k step_halving``); its reduced form in the default run is
-tests/integration/test_rolling_car.py::test_step_halving_runout_80kmh (runout at 80 km/h).
+The grid is ``slow`` (``pytest -m slow -k step_halving``); its reduced forms in the default run are
+tests/integration/test_rolling_car.py::test_step_halving_runout_80kmh (runout at 80 km/h) and
+:func:`test_ring_car_step_halving_where_its_modes_are_not_excited` (the ring at 10 km/h).
 """
 import pytest
 
@@ -21,20 +23,39 @@ def test_step_from_the_physics():
     assert car_step(T, 1, 15.0) == MAX_STEP_S
     assert car_step(T, 1, 15.0, 0.1416 / 41.67) == pytest.approx(0.1416 / 41.67 / 8)
     assert car_step(T, 21, 15.0) == pytest.approx(T / 21 / 25)        # the 'peak' bump's 21 orders
-    assert car_step(0.68, 1, 80.0) == pytest.approx(1 / 80.0 / 20)    # the rigid ring's in-plane mode
+    # the rigid ring's in-plane mode (80 Hz) where the excitation reaches half of it, else the wheel hop's
+    assert car_step(0.68, 1, 80.0) == MAX_STEP_S                      # runout at 10 km/h: 1.5 Hz
+    assert car_step(0.68, 30, 80.0) == pytest.approx(1 / 80.0 / 20)   # order 30 at 10 km/h: 44 Hz
+    assert car_step(0.68, 27, 80.0) == MAX_STEP_S                     # 39.7 Hz: below half the mode
     assert car_step(T, 1, 15.0, body_s=2e-4) == 2e-4                  # the tyre body's staggering bound
     V = 5 / 3.6                 # walking speed: the spin-slip loop (Fx's spin dependence implicit) sets no bound
     assert car_step(1.36, 1, 15.0, 0.1416 / V) == MAX_STEP_S
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("speed_kmh", (10.0, 80.0, 150.0))
-@pytest.mark.parametrize("name", TYPES)
-def test_step_halving_moves_the_car_amplitudes_little(name, speed_kmh):
+def _halving(name, speed_kmh, tyre_model="single_point"):
     tyre = load_tyre(TYRE)
     nonuni = named_nonuniformity(name, tyre, None)
-    coarse = straight_run(tyre, nonuni, speed_kmh)
-    fine = straight_run(tyre, nonuni, speed_kmh, step_s=coarse["step_s"] / 2)
+    coarse = straight_run(tyre, nonuni, speed_kmh, tyre_model=tyre_model)
+    fine = straight_run(tyre, nonuni, speed_kmh, tyre_model=tyre_model, step_s=coarse["step_s"] / 2)
+    return coarse, fine
+
+
+def test_ring_car_step_halving_where_its_modes_are_not_excited():
+    """Reduced form for the rigid ring on the car: runout at 10 km/h excites 1.5 Hz, far below the ring's
+    ~80 Hz modes, so the car steps at 1 ms (not the mode rule's 0.625 ms); halving that moves the hub
+    force amplitudes by < 2 % (the slow grid below runs every type at 10, 40, 80 and 150 km/h)."""
+    coarse, fine = _halving("runout", 10.0, "rigid_ring")
+    assert coarse["step_s"] == MAX_STEP_S
+    for k in ("Fx_amp_N", "Fz_amp_N"):
+        assert fine[k] == pytest.approx(coarse[k], rel=0.02), k
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("speed_kmh", (10.0, 40.0, 80.0, 150.0))
+@pytest.mark.parametrize("name", TYPES)
+@pytest.mark.parametrize("tyre_model", ("single_point", "rigid_ring"))
+def test_step_halving_moves_the_car_amplitudes_little(name, speed_kmh, tyre_model):
+    coarse, fine = _halving(name, speed_kmh, tyre_model)
     for run in (coarse, fine):
         assert run["converged"], (run["step_s"], run["periodicity_error"], run["simulated_s"], run["solve_jumps"])
     for k in ("Fx_amp_N", "Fz_amp_N"):

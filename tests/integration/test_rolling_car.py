@@ -183,8 +183,9 @@ def _ring_car_run(speed_kmh, t_end_s, step_s, spin=True, speed=True):
 def test_ring_car_rolls_at_the_step_of_its_staggering_limit(speed_kmh, t_end_s, partial):
     """Issue 15: the ring's spin / slip mode (~117 Hz) under the car's slip update, whose longitudinal
     force depends implicitly on the end-of-step spin rate and wheel-centre speed. At the ring car's step
-    (rigs.full_vehicle.car_step: 0.625 ms, the ring's mode rule, at 5 km/h; 1 ms, the car's largest, at
-    1 km/h) the car rolling from its start keeps the ring spinning at V / re (the rolling kinematics,
+    (rigs.full_vehicle.car_step: 1 ms, the car's largest, at 5 and at 1 km/h, where nothing excites the
+    ring's modes; the mode rule's 0.625 ms, which the assertion on h still admits, where the excitation
+    reaches them) the car rolling from its start keeps the ring spinning at V / re (the rolling kinematics,
     not the implementation's output) with its fast content decaying. At the same step the fully
     staggered update (Fx behind the spin rate by a step: it needed 0.16 ms at 5 km/h) grows it, and so
     does the update with only the spin rate implicit at 1 km/h (the ring's x velocity matters too)."""

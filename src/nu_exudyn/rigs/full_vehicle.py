@@ -56,7 +56,8 @@ wheel-hop band, the nonlinear car's own content that the linear twin does not pr
 **The step from the physics** (:func:`car_step`): at most 1 ms, at least :data:`STEPS_PER_ORDER`
 steps in the period of the highest significant order of the profile (``steady.significant_order``: a
 'peak' bump has ~21 orders, 460 Hz at 150 km/h) and :data:`STEPS_PER_MODE` in the period of the highest
-mode of interest (wheel hop ~15 Hz, the rigid ring's in-plane modes when the ring is on the car), and
+mode of interest (wheel hop ~15 Hz; the rigid ring's in-plane modes when the ring is on the car and the
+excitation reaches them, :data:`MODE_REACH`), and
 :data:`STEPS_PER_LAG` in the tyre's lag time sigma / V (the staggered slip states are first order in
 h V / sigma: at 150 km/h a 1 ms step moved the amplitudes by more than 2 % when halved), and a tyre body's
 own staggering bound over :data:`STAGGER_MARGIN` (:func:`body_step`; neither body has one now). The
@@ -64,8 +65,8 @@ tyre's Fx is staggered but its dependence on the end-of-step spin rate and wheel
 implicit (vehicle.rolling), so the spin / slip loops set no bound: the single-point car at 1, 2 and
 5 km/h and the ring car at 1 and 5 km/h roll stably at 1 ms (the ring's at 2.5 ms too). The fully
 staggered update needed h <= (V / sigma) / 2e4 for the wheel (0.49 ms at 5 km/h, 0.1 ms at 1 km/h) and
-the ring's own bound (0.16 ms at 5 km/h, 0.25 ms at 20 km/h); now the ring's step is its mode rule's
-0.625 ms up to the lag rule. The uniform rolling equilibrium is settled at :func:`body_step` too (1 ms):
+the ring's own bound (0.16 ms at 5 km/h, 0.25 ms at 20 km/h); now the ring car steps as the single-point
+one wherever its modes are not excited (1 ms up to the lag rule for runout), else at its mode rule's 0.625 ms. The uniform rolling equilibrium is settled at :func:`body_step` too (1 ms):
 at 1 ms the fully staggered ring's mode grew at 36 1/s at 20 km/h and reversed the ring's spin within
 the settling (issue 15 item 5), which no extrapolation recovers.
 
@@ -112,6 +113,14 @@ STAGGER_MARGIN = 2.0        # a tyre body's own staggering limit (TyreBody.stagg
 STEPS_PER_LAG = 8           # steps in the tyre's lag time sigma / V (the staggered slip update is first
                             # order in h V / sigma: at 150 km/h 1 ms moved the amplitudes by > 2 % on halving)
 WHEEL_HOP_HZ = 15.0         # the car's wheel hop (eigen-analysis: 12-15 Hz)
+MODE_REACH = 0.5            # a tyre body's own modes (the rigid ring's ~80 Hz) set the step only when the
+                            # highest excited frequency (highest significant order x wheel frequency) reaches
+                            # this share of them: the periodic steady state holds only the excited
+                            # frequencies, which the order rule resolves; an unexcited mode only has to decay,
+                            # which the implicit integrator does at any step. Measured (0.9 mm runout, ring
+                            # car): 1 ms against the mode rule's 0.625 ms moved hub Fx / Fz amplitudes by
+                            # 0.02 / 0.01 % at 10 km/h, 0 / 0.1 % at 5 km/h, 0.6 / 0.002 % at 40 km/h
+                            # ('harmonic' at 20 km/h: 0.02 / 0.04 %), at a third of the CPU
 METHODS = ("solve", "settle")
 SHOOTING_STEPS = 1          # twin start: Newton steps of the revolution map with the twin's Jacobian
 BODY_SHOOTING_STEPS = 0     # the same on a car with a tyre body of its own (the rigid ring): none. The twin's
@@ -172,7 +181,11 @@ def highest_mode_hz(tyre, tyre_model: str) -> float:
 def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.inf, body_s: float = math.inf) -> float:
     """The car's time step [s] from the physics (module docstring): ``period_s`` of the wheel, the
     profile's highest significant ``order``, the highest mode of interest ``mode_hz``, the tyre's
-    lag time ``lag_s`` = sigma / V and the tyre body's own staggering bound ``body_s`` (:func:`body_step`)."""
+    lag time ``lag_s`` = sigma / V and the tyre body's own staggering bound ``body_s`` (:func:`body_step`).
+    A mode above the wheel hop (a tyre body's own) is of interest only where the excitation reaches it
+    (:data:`MODE_REACH`)."""
+    if mode_hz > WHEEL_HOP_HZ and order / period_s < MODE_REACH * mode_hz:
+        mode_hz = WHEEL_HOP_HZ
     return min(MAX_STEP_S, period_s / order / STEPS_PER_ORDER, 1.0 / mode_hz / STEPS_PER_MODE,
                lag_s / STEPS_PER_LAG, body_s)
 
