@@ -18,15 +18,16 @@ TYPES = ("runout", "stiffness", "peak", "harmonic", "runout+stiffness")
 
 def test_step_from_the_physics():
     """The step resolves the profile's highest significant order, the highest mode and the tyre's lag
-    time, at most 1 ms."""
+    time, at most 2 ms."""
     T = 0.0453                                      # one revolution at 150 km/h
-    assert car_step(T, 1, 15.0) == MAX_STEP_S
+    assert car_step(0.68, 1, 15.0) == MAX_STEP_S == 2e-3             # 10 km/h: nothing binds below the cap
+    assert car_step(T, 1, 15.0) == pytest.approx(T / 25)
     assert car_step(T, 1, 15.0, 0.1416 / 41.67) == pytest.approx(0.1416 / 41.67 / 8)
     assert car_step(T, 21, 15.0) == pytest.approx(T / 21 / 25)        # the 'peak' bump's 21 orders
     # the rigid ring's in-plane mode (80 Hz) where the excitation reaches half of it, else the wheel hop's
     assert car_step(0.68, 1, 80.0) == MAX_STEP_S                      # runout at 10 km/h: 1.5 Hz
     assert car_step(0.68, 30, 80.0) == pytest.approx(1 / 80.0 / 20)   # order 30 at 10 km/h: 44 Hz
-    assert car_step(0.68, 27, 80.0) == MAX_STEP_S                     # 39.7 Hz: below half the mode
+    assert car_step(0.68, 27, 80.0) == pytest.approx(0.68 / 27 / 25)  # 39.7 Hz: below half the mode
     assert car_step(T, 1, 15.0, body_s=2e-4) == 2e-4                  # the tyre body's staggering bound
     V = 5 / 3.6                 # walking speed: the spin-slip loop (Fx's spin dependence implicit) sets no bound
     assert car_step(1.36, 1, 15.0, 0.1416 / V) == MAX_STEP_S
@@ -42,7 +43,7 @@ def _halving(name, speed_kmh, tyre_model="single_point"):
 
 def test_ring_car_step_halving_where_its_modes_are_not_excited():
     """Reduced form for the rigid ring on the car: runout at 10 km/h excites 1.5 Hz, far below the ring's
-    ~80 Hz modes, so the car steps at 1 ms (not the mode rule's 0.625 ms); halving that moves the hub
+    ~80 Hz modes, so the car steps at the cap, 2 ms (not the mode rule's 0.625 ms); halving that moves the hub
     force amplitudes by < 2 % (the slow grid below runs every type at 10, 40, 80 and 150 km/h)."""
     coarse, fine = _halving("runout", 10.0, "rigid_ring")
     assert coarse["step_s"] == MAX_STEP_S

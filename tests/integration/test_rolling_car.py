@@ -183,25 +183,30 @@ def _ring_car_run(speed_kmh, t_end_s, step_s, spin=True, speed=True):
 def test_ring_car_rolls_at_the_step_of_its_staggering_limit(speed_kmh, t_end_s, partial):
     """Issue 15: the ring's spin / slip mode (~117 Hz) under the car's slip update, whose longitudinal
     force depends implicitly on the end-of-step spin rate and wheel-centre speed. At the ring car's step
-    (rigs.full_vehicle.car_step: 1 ms, the car's largest, at 5 and at 1 km/h, where nothing excites the
-    ring's modes; the mode rule's 0.625 ms, which the assertion on h still admits, where the excitation
-    reaches them) the car rolling from its start keeps the ring spinning at V / re (the rolling kinematics,
-    not the implementation's output) with its fast content decaying. At the same step the fully
-    staggered update (Fx behind the spin rate by a step: it needed 0.16 ms at 5 km/h) grows it, and so
-    does the update with only the spin rate implicit at 1 km/h (the ring's x velocity matters too)."""
-    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, body_step, car_step, highest_mode_hz
+    (rigs.full_vehicle.car_step: the cap, 2 ms, at 5 km/h, where nothing excites the ring's modes; the
+    cap at 1 km/h) and at the mode rule's 0.625 ms (where the excitation reaches the modes) the car
+    rolling from its start keeps the ring spinning at V / re (the rolling kinematics, not the
+    implementation's output) with its fast content decaying. At 0.625 ms the fully staggered update (Fx
+    behind the spin rate by a step: it needed 0.16 ms at 5 km/h) grows it, and so does the update with
+    only the spin rate implicit at 1 km/h (the ring's x velocity matters too). (At 2 ms the integrator's
+    own dissipation at the ~117 Hz mode, omega h = 1.5, hides the growth: 1.7x, not a test of the update.)"""
+    from nu_exudyn.rigs.full_vehicle import MAX_STEP_S, STEPS_PER_MODE, body_step, car_step, highest_mode_hz
     from nu_exudyn.models.tyre_body import tyre_body
     sigma = tyre_body("rigid_ring", load_tyre(TYRE)).law.constants.sigma
     V = speed_kmh / 3.6
-    h = car_step(math.inf, 1, highest_mode_hz(TYRE, "rigid_ring"), sigma / V, body_step(TYRE, "rigid_ring", speed_kmh)) \
+    mode_hz = highest_mode_hz(TYRE, "rigid_ring")
+    h = car_step(math.inf, 1, mode_hz, sigma / V, body_step(TYRE, "rigid_ring", speed_kmh)) \
         if speed_kmh > 1.0 else MAX_STEP_S
-    assert h >= 0.6e-3
-    new, rolling = _ring_car_run(speed_kmh, t_end_s, h)
+    assert h == MAX_STEP_S
+    h_mode = 1.0 / mode_hz / STEPS_PER_MODE
+    assert h_mode >= 0.6e-3
     early, late = (0.1 * t_end_s, 0.3 * t_end_s), (0.8 * t_end_s, t_end_s)
-    # within the slow start transient of the spin-slip loop (its decay V / sigma is 3.4 1/s at 1 km/h)
-    assert abs(new["fl_Omega_radps"][-1] / rolling - 1.0) < 5e-3
-    assert _fast_spin(new, *late) < 0.5 * _fast_spin(new, *early)
-    other, _ = _ring_car_run(speed_kmh, t_end_s, h, spin=partial == "spin only", speed=False)
+    for step in (h, h_mode):
+        new, rolling = _ring_car_run(speed_kmh, t_end_s, step)
+        # within the slow start transient of the spin-slip loop (its decay V / sigma is 3.4 1/s at 1 km/h)
+        assert abs(new["fl_Omega_radps"][-1] / rolling - 1.0) < 5e-3, step
+        assert _fast_spin(new, *late) < 0.5 * _fast_spin(new, *early), step
+    other, _ = _ring_car_run(speed_kmh, t_end_s, h_mode, spin=partial == "spin only", speed=False)
     assert _fast_spin(other, *late) > 5 * _fast_spin(other, *early), partial
 
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..analysis import iso5349
 from ..analysis.periodic import periodicity_error
-from .full_vehicle import FORCE_FLOOR_N, MAX_STEP_S, SETTLE_S, StraightRunRig, _preload
+from .full_vehicle import FORCE_FLOOR_N, SETTLE_S, SETTLE_STEP_S, StraightRunRig, _preload
 from .full_vehicle_twin import linear_car, order_phasors
 from .steady import ORDERS, steady_point
 
@@ -52,7 +52,7 @@ def released_equilibrium(speed_kmh: float, case: str, tyre, settle_s: float = SE
     if key not in _RELEASED:
         car = RollingCar(case=case, tyre=params, preload=_preload(case))
         car.fv.axles["front"].rack.release()
-        res = car.run(speed_kmh, settle_s, step_s=MAX_STEP_S)
+        res = car.run(speed_kmh, settle_s, step_s=SETTLE_STEP_S)
         _RELEASED[key] = (car.get_state(), float(res[f"{car.nonuniform_corner}_Omega_radps"][-1]), float(settle_s))
     return _RELEASED[key]
 
