@@ -67,7 +67,7 @@ implicit (vehicle.rolling), so the spin / slip loops set no bound: the single-po
 staggered update needed h <= (V / sigma) / 2e4 for the wheel (0.49 ms at 5 km/h, 0.1 ms at 1 km/h) and
 the ring's own bound (0.16 ms at 5 km/h, 0.25 ms at 20 km/h); now the ring car steps as the single-point
 one wherever its modes are not excited (2 ms up to the lag rule for runout), else at its mode rule's
-0.625 ms. The uniform rolling equilibrium is settled at :data:`SETTLE_STEP_S` (1 ms) within :func:`body_step`:
+0.625 ms. The uniform rolling equilibrium is settled at :func:`body_step` too (2 ms, the cap):
 at 1 ms the fully staggered ring's mode grew at 36 1/s at 20 km/h and reversed the ring's spin within
 the settling (issue 15 item 5), which no extrapolation recovers.
 
@@ -105,9 +105,12 @@ MAX_STEP_S = 2e-3           # the cap of the step from the physics (car_step): b
                             # hub Fx / Fz amplitudes by 0.0 / 0.24 % at 5 km/h, 0.04 / 0.02 % at 10 km/h and
                             # 0.09 / 0.11 % at 20 km/h (0.9 mm runout; 'peak' at 5 km/h 0.06 / 0.09 %; ring at
                             # 10 km/h 0.05 / 0.02 %) at half the steps; the manoeuvres' STEP_S is 2 ms too
-SETTLE_STEP_S = 1e-3        # the step of every settling from standstill (the uniform rolling equilibrium, the
-                            # released steering wheel, method="settle"): its transients are the car's whole
-                            # start, which the equilibrium's keys and tests were made at
+SETTLE_STEP_S = 1e-3        # the step of a settling whose end state is used as it is (the released steering
+                            # wheel's start, method="settle"). The uniform rolling equilibrium is polished to its
+                            # fixed point, which does not depend on the step (a stationary state of the implicit
+                            # step and the exact lag update): it settles at body_step (the cap, 2 ms), measured
+                            # against 1 ms: the next runout point's hub amplitudes equal to 5 digits at 5, 20 and
+                            # 150 km/h on both tyre bodies, at 60-75 % of the CPU
 NEWTON_TOLERANCE = 1e-5     # the car's runs: Newton's residual reduction in a step (Exudyn's relative tolerance;
                             # RollingCar's default 1e-8): ~2 iterations a step instead of 3.5 with the modified
                             # Newton's kept Jacobian, the hub Fz/Fx amplitudes moved by < 1e-4 relative at 10, 80
@@ -209,12 +212,6 @@ def body_step(tyre, tyre_model: str, speed_kmh: float) -> float:
     return min(MAX_STEP_S, body.stagger_limit_s(speed_kmh / 3.6 / body.law.constants.sigma) / STAGGER_MARGIN)
 
 
-def equilibrium_step(tyre, tyre_model: str, speed_kmh: float) -> float:
-    """The step [s] the uniform rolling equilibrium settles at: :data:`SETTLE_STEP_S` within the tyre
-    body's own bound (:func:`body_step`)."""
-    return min(SETTLE_STEP_S, body_step(tyre, tyre_model, speed_kmh))
-
-
 #: for the order in which a study hands out its points only (``RunContext.points``' cost): revolutions a
 #: solved point typically simulates and the CPU of one step of the car (bench/bench_full_vehicle_step.py)
 COST_REVOLUTIONS = 5
@@ -246,7 +243,7 @@ def equilibrium_parts(speed_kmh: float, case: str, tyre, tyre_model: str, settle
     from ..paths import vehicle_dir
     from . import equilibrium_store as store
     # the car's default vehicle file, named (parsing it took 10 ms of each point, twice)
-    return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, equilibrium_step(tyre, tyre_model, speed_kmh),
+    return store.key_parts(speed_kmh, case, load_tyre(tyre), tyre_model, settle_s, body_step(tyre, tyre_model, speed_kmh),
                            vehicle_file(), vehicle_dir() / "tyres" / MagicFormulaTyre.DEFAULT_FILE,
                            sorted((vehicle_dir() / "dampers").glob("*.csv")))
 
@@ -268,7 +265,7 @@ def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, sett
         found = store.load(root, parts) if root is not None else None
         if found is None:
             car = RollingCar(case=case, tyre=params, preload=_preload(case), tyre_models={"fl": tyre_model})
-            found = _settle_and_polish(car, speed_kmh, settle_s, equilibrium_step(params, tyre_model, speed_kmh))
+            found = _settle_and_polish(car, speed_kmh, settle_s, body_step(params, tyre_model, speed_kmh))
             if root is not None:
                 store.save(root, parts, *found)
         if len(_EQUILIBRIA) >= 32:
@@ -277,7 +274,7 @@ def rolling_equilibrium(speed_kmh: float, case: str, tyre, tyre_model: str, sett
     return _EQUILIBRIA[key]
 
 
-def _settle_and_polish(car, speed_kmh: float, settle_s: float, step_s: float = SETTLE_STEP_S):
+def _settle_and_polish(car, speed_kmh: float, settle_s: float, step_s: float = MAX_STEP_S):
     """(state, front-left spin rate, simulated s, wall s) of the uniform ``car`` at the speed, stepping
     at ``step_s``: settled for ``settle_s`` from the standstill car set to the speed, then :data:`POLISH_ROUNDS` rounds of
     :data:`POLISH_CHUNKS` runs of :data:`POLISH_CHUNK_S`, each round ending in a reduced-rank
