@@ -76,8 +76,10 @@ def test_straight_braking_stops_on_the_line(load_state):
 @pytest.mark.parametrize("load_state", ["unloaded", "loaded"])
 def test_random_steer_coherence_in_the_linear_band(load_state):
     """ISO 7401 random steer at 100 km/h below 4 m/s^2: yaw rate and a_y are linear responses of the
-    steering, coherence > 0.9 over 0.2-3 Hz (60 s of input, 10 s Welch segments)."""
-    out = mt.point_random_steer(load_state, mt.Timing(2.0, 62.0), segment_s=10.0)
+    steering, coherence > 0.9 over 0.2-3 Hz: the study's own run (the file's multisine, H1 over its last
+    whole periods)."""
+    man = load_manoeuvre("iso7401-random-steer")
+    out = mt.point_random_steer(load_state, mt.Timing(man.inputs.steering_wheel_rad.t_start_s, man.duration_s))
     assert _metric(out, "max_abs_ay") < 4.0
     for name in ("yaw_rate_per_steer", "ay_per_steer", "roll_per_ay"):
         assert _metric(out, f"{name}_min_coherence_0.2_3hz") > 0.9, name

@@ -66,11 +66,40 @@ def test_band_limited_random_spectrum_scaling_and_seed():
 
 @pytest.mark.parametrize("kwargs, field", [
     (dict(rms=0.1, peak=0.2), "rms"), (dict(), "rms"), (dict(rms=-1.0), "rms"),
-    (dict(rms=0.1, fade_s=30.0), "fade_s")])
+    (dict(rms=0.1, fade_s=30.0), "fade_s"), (dict(rms=0.1, period_s=50.0), "period_s"),
+    (dict(rms=0.1, period_s=0.0), "period_s"), (dict(rms=0.1, period_s=0.4), "period_s"),
+    (dict(rms=0.1, fade_out_s=-1.0), "fade_out_s"), (dict(rms=0.1, fade_s=25.0, fade_out_s=20.0), "fade_s")])
 def test_band_limited_random_rejects(kwargs, field):
     with pytest.raises(InputError) as err:
         BandLimitedRandom(0.1, 2.0, 40.0, seed=1, **kwargs)
     assert err.value.field == field
+
+
+def test_band_limited_random_repeats_its_period():
+    """``period_s`` < ``duration_s``: the multisine of that period, repeated; lines at k / period; the
+    fade-in alone with ``fade_out_s = 0``; the steady window is the last whole periods."""
+    P, fs = 8.0, 100.0
+    sig = BandLimitedRandom(0.25, 3.0, 3.5 * P, seed=3, peak=0.5, t_start_s=1.0, fade_s=2.0, period_s=P,
+                            fade_out_s=0.0)
+    assert sig.period() == P and sig.frequencies_hz() == pytest.approx(np.arange(2, 25) / P)
+    t = np.arange(1.0 + 2.0, 1.0 + 2.5 * P, 1.0 / fs)
+    assert sig.sample(t + P) == pytest.approx(sig.sample(t), abs=1e-12)
+    last = np.arange(1.0 + 1.5 * P, 1.0 + 3.5 * P, 1.0 / fs)[:int(2 * P * fs)]   # two whole periods
+    spec = np.abs(np.fft.rfft(sig.sample(last))) / last.size
+    f = np.fft.rfftfreq(last.size, 1.0 / fs)
+    lines = np.isin(np.round(f * P, 9), np.round(sig.frequencies_hz() * P, 9))
+    assert np.ptp(spec[lines]) / np.mean(spec[lines]) < 0.02
+    assert np.sum(spec[~lines] ** 2) < 1e-4 * np.sum(spec[lines] ** 2)
+    assert np.max(np.abs(sig.sample(np.linspace(3.0, 29.0, 26001)))) == pytest.approx(0.5, rel=5e-3)
+    assert sig(1.0 + 3.5 * P) == pytest.approx(sig(1.0 + 2.5 * P)) and sig(1.0 + 3.5 * P + 0.01) == 0.0
+    assert sig.steady_window_s(3) == pytest.approx((1.0 + 0.5 * P, 1.0 + 3.5 * P))
+    _scalar_matches_sample(sig, np.linspace(0.0, 31.0, 457))
+    with pytest.raises(InputError) as err:
+        sig.steady_window_s(4)                    # would reach into the fade-in
+    assert err.value.field == "periods"
+    # no period given: one period over the whole duration, as before
+    assert BandLimitedRandom(0.25, 3.0, 8.0, seed=3, peak=0.5) == BandLimitedRandom(
+        0.25, 3.0, 8.0, seed=3, peak=0.5) and BandLimitedRandom(0.25, 3.0, 8.0, seed=3, peak=0.5).period() == 8.0
 
 
 def _write(tmp_path, text, name="steer.csv"):
@@ -126,7 +155,8 @@ def test_manoeuvre_units_are_converted():
     rnd = load_manoeuvre("iso7401-random-steer")
     assert rnd.speed_mps == pytest.approx(100.0 / 3.6)
     assert isinstance(rnd.inputs.steering_wheel_rad, BandLimitedRandom)
-    assert rnd.inputs.steering_wheel_rad.peak == pytest.approx(math.radians(35.0))
+    assert rnd.inputs.steering_wheel_rad.peak == pytest.approx(math.radians(32.0))
+    assert rnd.inputs.steering_wheel_rad.period() == 20.0 and rnd.inputs.steering_wheel_rad.fade_out_s == 0.0
     bit = load_manoeuvre("iso7975-brake-in-turn")
     assert bit.speeds_mps() == pytest.approx((20.0,)) and bit.condition("event_s") == 8.0
     wind = load_manoeuvre("iso12021-crosswind")
@@ -169,6 +199,12 @@ def test_manoeuvre_dict_conversions(tmp_path):
     (dict(steering_mode="path"), "path"),
     (dict(duration_s=-1.0), "duration_s"),
     (dict(cruise_control="yes"), "cruise_control"),
+    (dict(steering_wheel={"unit": "deg", "kind": "random", "f_low_hz": 0.1, "f_high_hz": 2.0, "duration_s": 40.0,
+                          "seed": 1, "peak": 1.0, "period_s": 60.0}), "steering_wheel.period_s"),
+    (dict(steering_wheel={"unit": "deg", "kind": "random", "f_low_hz": 0.1, "f_high_hz": 2.0, "duration_s": 40.0,
+                          "seed": 1, "peak": 1.0, "period_s": "20"}), "steering_wheel.period_s"),
+    (dict(steering_wheel={"unit": "deg", "kind": "random", "f_low_hz": 0.1, "f_high_hz": 2.0, "duration_s": 40.0,
+                          "seed": 1, "peak": 1.0, "fade_out_s": -2.0}), "steering_wheel.fade_out_s"),
 ])
 def test_manoeuvre_dict_errors_name_the_key(over, where):
     with pytest.raises(InputError) as err:

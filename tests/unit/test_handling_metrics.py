@@ -74,10 +74,13 @@ def test_gradients_use_only_the_fit_range_and_mirror_a_right_turn():
 # --- ISO 7401 random steer -----------------------------------------------------------------------
 
 def test_h1_recovers_the_bicycle_frf_with_high_coherence():
+    """The manoeuvre file's multisine, analysed as the study does (its last whole periods, one period a
+    segment, boxcar, no overlap), against the bicycle model's own frequency response."""
     V = 100.0 / 3.6
-    steer = load_manoeuvre("iso7401-random-steer").inputs.steering_wheel_rad
+    man = load_manoeuvre("iso7401-random-steer")
+    steer = man.inputs.steering_wheel_rad
     fs = 100.0
-    t = np.arange(0.0, 124.0, 1.0 / fs)
+    t = np.arange(0.0, man.duration_s, 1.0 / fs)
     res = CAR.simulate(V, t, steer)
     rng = np.random.default_rng(0)
     noise = 0.01 * np.std(res["ay_mps2"]) * rng.standard_normal(t.size)   # a little sensor noise
@@ -85,8 +88,15 @@ def test_h1_recovers_the_bicycle_frf_with_high_coherence():
     wn, z, k = 2 * math.pi * 1.5, 0.3, math.radians(0.4)
     roll_sys = signal.TransferFunction([k * wn ** 2], [1.0, 2 * z * wn, wn ** 2])
     _, roll, _ = signal.lsim(roll_sys, res["ay_mps2"], t)
-    out = random_steer_frfs(t, steer.sample(t), res["yaw_rate_radps"], res["ay_mps2"] + noise, roll)
+    count = int(man.condition("analysed_periods_count"))
+    t_from, t_to = steer.steady_window_s(count)
+    assert t_to <= t[-1] + 1.0 / fs and t_from >= steer.t_start_s + steer.fade_s
+    per = int(round(steer.period() * fs))
+    sel = slice(int(round(t_from * fs)), int(round(t_from * fs)) + count * per)
+    out = random_steer_frfs(t[sel], steer.sample(t)[sel], res["yaw_rate_radps"][sel], (res["ay_mps2"] + noise)[sel],
+                            roll[sel], nperseg=per, window="boxcar", overlap=0.0, f_min_hz=steer.f_low_hz)
     f = out["frequency_hz"]
+    assert f == pytest.approx(steer.frequencies_hz())          # the excited lines, and nothing else
     band = (f >= 0.2) & (f <= 3.0)
     truth = CAR.frf(V, f[band])
     assert out["yaw_rate_per_steer_gain_1_per_s"][band] == pytest.approx(np.abs(truth["yaw_rate_per_steer"]), rel=0.03)
@@ -99,7 +109,34 @@ def test_h1_recovers_the_bicycle_frf_with_high_coherence():
     assert out["roll_per_ay_gain_deg_per_mps2"][band] == pytest.approx(np.degrees(np.abs(roll_true)), rel=0.03)
     for name in ("yaw_rate_per_steer", "ay_per_steer", "roll_per_ay"):
         assert np.min(out[f"{name}_coherence"][band]) > 0.9
-    assert f.max() <= 4.0
+
+
+def test_h1_over_whole_periods_is_exact_for_a_linear_system():
+    """Periodic input, segments = periods, boxcar: no leakage, so H1 at every line equals the system's
+    frequency response to rounding (a Hann window with 50 % overlap over the same record does not)."""
+    fs, period = 50.0, 10.0
+    u_sig = BandLimitedRandom(0.1, 4.0, 4 * period, seed=5, rms=1.0, period_s=period)
+    t = np.arange(0.0, 4 * period, 1.0 / fs)
+    u = u_sig.sample(t)
+    # y = G u with G(s) = w^2 / (s^2 + 2 z w s + w^2), evaluated line by line on the periodic input
+    wn, z = 2 * math.pi * 1.2, 0.2
+    spec = np.fft.rfft(u)
+    f_all = np.fft.rfftfreq(t.size, 1.0 / fs)
+    s_ = 2j * math.pi * f_all
+    y = np.fft.irfft(spec * wn ** 2 / (s_ ** 2 + 2 * z * wn * s_ + wn ** 2), t.size)
+    per = int(period * fs)
+    out = h1_frf(t[per:], u[per:], y[per:], nperseg=per, window="boxcar", overlap=0.0, f_min_hz=0.1)
+    s_line = 2j * math.pi * out["frequency_hz"]
+    truth = wn ** 2 / (s_line ** 2 + 2 * z * wn * s_line + wn ** 2)
+    assert out["frequency_hz"] == pytest.approx(u_sig.frequencies_hz())
+    assert np.max(np.abs(out["h1"] / truth - 1.0)) < 1e-9
+    assert np.min(out["coherence"]) > 1.0 - 1e-9
+    hann = h1_frf(t, u, y, nperseg=per)
+    at_lines = np.isin(np.round(hann["frequency_hz"], 6), np.round(out["frequency_hz"], 6))
+    s_h = 2j * math.pi * hann["frequency_hz"][at_lines]
+    assert np.max(np.abs(hann["h1"][at_lines] / (wn ** 2 / (s_h ** 2 + 2 * z * wn * s_h + wn ** 2)) - 1.0)) > 1e-3
+    with pytest.raises(InputError):
+        h1_frf(t, u, y, overlap=1.0)
 
 
 def test_h1_coherence_drops_for_an_unrelated_output():

@@ -135,27 +135,37 @@ def bicycle_sideslip(a_m, b_m, mass_kg, speed_mps, radius_m, rear_cornering_stif
 
 # --- ISO 7401 random steer: transfer functions ----------------------------------------------------
 
-def h1_frf(t_s, u, y, nperseg=None, f_max_hz=4.0, overlap=0.5, detrend="constant") -> dict:
-    """H1 estimate H = S_uy / S_uu and coherence |S_uy|^2 / (S_uu S_yy) (Welch, Hann window).
+def h1_frf(t_s, u, y, nperseg=None, f_max_hz=4.0, overlap=0.5, detrend="constant", window="hann",
+           f_min_hz=0.0) -> dict:
+    """H1 estimate H = S_uy / S_uu and coherence |S_uy|^2 / (S_uu S_yy), averaged over segments (Welch).
 
     ``t_s`` must be uniformly sampled. ``nperseg`` defaults to the number of samples in 20 s, the
-    frequency resolution of 0.05 Hz being ample below 4 Hz. Returned up to ``f_max_hz``: ``frequency_hz``,
-    ``h1`` (complex, unit of y per unit of u), ``gain``, ``phase_deg``, ``coherence``.
+    frequency resolution of 0.05 Hz being ample below 4 Hz. ``window`` (any of scipy.signal's) and
+    ``overlap`` (fraction of a segment): Hann with 50 % overlap for a random input; for a periodic one
+    (a multisine, :class:`nu_exudyn.driver.inputs.BandLimitedRandom` with ``period_s``) give
+    ``window="boxcar", overlap=0`` and segments of one period over whole periods of the periodic
+    response: each segment's DFT then holds the excited lines exactly (no leakage, no window bias), H1
+    is exact for a linear system, and the coherence measures what is not periodic (noise, a transient
+    not yet died out); there ``f_min_hz`` = the lowest excited line drops the unexcited 0 Hz bin (a
+    boxcar leaks nothing into it). Returned over ``f_min_hz``..``f_max_hz``: ``frequency_hz``, ``h1``
+    (complex, unit of y per unit of u), ``gain``, ``phase_deg``, ``coherence``.
     """
     own = "h1_frf"
     d = _arrays(own, t_s=t_s, u=u, y=y)
     dt = np.diff(d["t_s"])
     if np.any(dt <= 0.0) or np.ptp(dt) > 1e-6 * dt.mean():
         raise InputError(own, "t_s", "time must be uniformly sampled and increasing")
+    if not 0.0 <= overlap < 1.0:
+        raise InputError(own, "overlap", f"must be in [0, 1), got {overlap!r}")
     fs = 1.0 / dt.mean()
     if nperseg is None:
         nperseg = min(int(round(20.0 * fs)), d["u"].size)
-    kw = dict(fs=fs, window="hann", nperseg=nperseg, noverlap=int(overlap * nperseg), detrend=detrend)
+    kw = dict(fs=fs, window=window, nperseg=nperseg, noverlap=int(overlap * nperseg), detrend=detrend)
     from scipy import signal   # here, not at import: scipy.signal costs 1.5 s in every process
     f, suu = signal.welch(d["u"], **kw)
     _, syy = signal.welch(d["y"], **kw)
     _, suy = signal.csd(d["u"], d["y"], **kw)
-    keep = (f <= f_max_hz) & (suu > 0.0)
+    keep = (f >= f_min_hz - 1e-9) & (f <= f_max_hz + 1e-9) & (suu > 0.0)   # a line on an edge is in
     f, suu, syy, suy = f[keep], suu[keep], syy[keep], suy[keep]
     h = suy / suu
     coh = np.abs(suy) ** 2 / (suu * syy)
@@ -164,17 +174,18 @@ def h1_frf(t_s, u, y, nperseg=None, f_max_hz=4.0, overlap=0.5, detrend="constant
 
 
 def random_steer_frfs(t_s, steering_wheel_rad, yaw_rate_radps, ay_mps2, roll_rad=None, f_max_hz=4.0,
-                      nperseg=None) -> dict:
+                      nperseg=None, **h1_options) -> dict:
     """ISO 7401 section 12 transfer functions over 0..``f_max_hz`` (thesis Figs. 3.19, 3.21): yaw rate /
     steering-wheel angle [1/s = (deg/s)/deg], lateral acceleration / steering-wheel angle
-    [(m/s^2)/deg] and roll angle / lateral acceleration [deg/(m/s^2)], each with phase and coherence."""
+    [(m/s^2)/deg] and roll angle / lateral acceleration [deg/(m/s^2)], each with phase and coherence.
+    ``h1_options`` (``window``, ``overlap``, ``detrend``, ``f_min_hz``) go to :func:`h1_frf`."""
     out = {}
     pairs = [("yaw_rate_per_steer", steering_wheel_rad, yaw_rate_radps, 1.0, "1_per_s"),
              ("ay_per_steer", steering_wheel_rad, ay_mps2, 1.0 / DEG, "mps2_per_deg")]
     if roll_rad is not None:
         pairs.append(("roll_per_ay", ay_mps2, roll_rad, DEG, "deg_per_mps2"))
     for name, u, y, scale, unit in pairs:
-        r = h1_frf(t_s, u, y, nperseg=nperseg, f_max_hz=f_max_hz)
+        r = h1_frf(t_s, u, y, nperseg=nperseg, f_max_hz=f_max_hz, **h1_options)
         out["frequency_hz"] = r["frequency_hz"]
         out[f"{name}_gain_{unit}"] = r["gain"] * scale
         out[f"{name}_phase_deg"] = r["phase_deg"]

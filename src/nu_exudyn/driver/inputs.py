@@ -169,14 +169,20 @@ def _interp_scalar(ts, vs, t):
 class BandLimitedRandom(Signal):
     """Seeded random input with a flat amplitude spectrum over ``[f_low_hz, f_high_hz]``.
 
-    A periodic multisine (period ``duration_s``): every frequency k / duration_s inside the band has the
-    same amplitude and a random phase drawn from ``numpy.random.default_rng(seed)``; nothing outside the
-    band. A flat, leakage-free spectrum is what an H1 estimate over the band needs (ISO 7401 section 12;
-    ISO/TR 8726). It is scaled so that its rms is ``rms`` or its largest |value| is ``peak`` (exactly one
-    of the two), and runs from ``t_start_s`` for ``duration_s``; ``fade_s`` is a raised-cosine fade in
-    and out so that the input starts and ends at zero like a driver's.
+    A periodic multisine of period ``period_s`` (default: ``duration_s``, one period): every frequency
+    k / period_s inside the band has the same amplitude and a random phase drawn from
+    ``numpy.random.default_rng(seed)``; nothing outside the band. A flat, leakage-free spectrum is what
+    an H1 estimate over the band needs (ISO 7401 section 12; ISO/TR 8726). It is scaled so that its rms
+    (over a period) is ``rms`` or its largest |value| is ``peak`` (exactly one of the two), and repeats
+    from ``t_start_s`` for ``duration_s``; ``fade_s`` is a raised-cosine fade in, ``fade_out_s``
+    (default ``fade_s``) one out, so that the input starts (and ends) at zero like a driver's.
 
-    The signal is tabulated once on a grid of ``points_per_period`` points per period of ``f_high_hz``
+    A period shorter than the duration is for periodic analysis: once the response to the fade-in has
+    died out the response is periodic too, and a DFT over one whole period (a boxcar window, no
+    overlap, :func:`nu_exudyn.analysis.handling.h1_frf`) sees every excited line exactly, with no
+    leakage; :meth:`steady_window_s` gives the last whole periods of the input.
+
+    One period is tabulated once on a grid of ``points_per_period`` points per period of ``f_high_hz``
     (default 50) and interpolated linearly between; that costs < 0.2 % at the band edge.
     """
 
@@ -189,12 +195,15 @@ class BandLimitedRandom(Signal):
     t_start_s: float = 0.0
     fade_s: float = 0.0
     points_per_period: int = 50
+    period_s: float | None = None
+    fade_out_s: float | None = None
     _table: tuple = field(init=False, compare=False, hash=False, repr=False)
 
     def __post_init__(self):
         own = "BandLimitedRandom"
         _check_finite(own, f_low_hz=self.f_low_hz, f_high_hz=self.f_high_hz, duration_s=self.duration_s,
-                      rms=self.rms, peak=self.peak, t_start_s=self.t_start_s, fade_s=self.fade_s)
+                      rms=self.rms, peak=self.peak, t_start_s=self.t_start_s, fade_s=self.fade_s,
+                      period_s=self.period_s, fade_out_s=self.fade_out_s)
         if isinstance(self.seed, bool) or not isinstance(self.seed, int):
             raise InputError(own, "seed", f"must be an integer, got {self.seed!r}")
         if not 0.0 <= self.f_low_hz < self.f_high_hz:
@@ -202,55 +211,87 @@ class BandLimitedRandom(Signal):
                              f"{self.f_low_hz!r}, {self.f_high_hz!r}")
         if self.duration_s <= 0.0:
             raise InputError(own, "duration_s", f"must be > 0, got {self.duration_s!r}")
+        if self.period_s is not None and not 0.0 < self.period_s <= self.duration_s:
+            raise InputError(own, "period_s", f"must be in (0, duration_s], got {self.period_s!r}")
         if (self.rms is None) == (self.peak is None):
             raise InputError(own, "rms", "give exactly one of rms and peak")
         level = self.rms if self.rms is not None else self.peak
         if level <= 0.0:
             raise InputError(own, "rms" if self.rms is not None else "peak", f"must be > 0, got {level!r}")
-        if not 0.0 <= 2.0 * self.fade_s <= self.duration_s:
-            raise InputError(own, "fade_s", f"must be in [0, duration_s/2], got {self.fade_s!r}")
+        if self.fade_out_s is not None and not 0.0 <= self.fade_out_s <= self.duration_s:
+            raise InputError(own, "fade_out_s", f"must be in [0, duration_s], got {self.fade_out_s!r}")
+        if not 0.0 <= self.fade_s <= self.duration_s - self._fade_out():
+            raise InputError(own, "fade_s", f"fade in and out must fit in duration_s, got {self.fade_s!r}")
         if isinstance(self.points_per_period, bool) or not isinstance(self.points_per_period, int) \
                 or self.points_per_period < 4:
             raise InputError(own, "points_per_period", f"must be an integer >= 4, got {self.points_per_period!r}")
-        k = np.arange(math.ceil(self.f_low_hz * self.duration_s - 1e-9),
-                      math.floor(self.f_high_hz * self.duration_s + 1e-9) + 1)
-        k = k[k >= 1]
+        period = self.period()
+        k = np.round(self.frequencies_hz() * period).astype(int)
         if k.size == 0:
-            raise InputError(own, "duration_s", "no frequency k/duration_s falls inside the band; "
-                             "lengthen the duration or widen the band")
+            raise InputError(own, "period_s" if self.period_s is not None else "duration_s",
+                             "no frequency k/period falls inside the band; lengthen the period or widen the band")
         rng = np.random.default_rng(self.seed)
         phases = rng.uniform(0.0, 2.0 * np.pi, k.size)
-        n = max(int(math.ceil(self.points_per_period * self.f_high_hz * self.duration_s)), 4 * int(k[-1]))
+        n = max(int(math.ceil(self.points_per_period * self.f_high_hz * period)), 4 * int(k[-1]))
         spec = np.zeros(n // 2 + 1, complex)
-        spec[k.astype(int)] = np.exp(1j * phases)
+        spec[k] = np.exp(1j * phases)
         x = np.fft.irfft(spec, n) * n
-        x = np.append(x, x[0])  # close the period so interpolation runs to t_start + duration
+        x = np.append(x, x[0])  # close the period so interpolation runs to its end
         x *= (self.rms / np.sqrt(np.mean(x[:-1] ** 2))) if self.rms is not None else self.peak / np.max(np.abs(x))
-        tau = np.linspace(0.0, self.duration_s, n + 1)
-        x *= _fade(tau, self.duration_s, self.fade_s)
-        object.__setattr__(self, "_table", (tuple((tau + self.t_start_s).tolist()), tuple(x.tolist())))
+        tau = np.linspace(0.0, period, n + 1)
+        object.__setattr__(self, "_table", (tuple(tau.tolist()), tuple(x.tolist())))
+
+    def period(self) -> float:
+        """The multisine's period [s] (``period_s``, or ``duration_s`` when that is not given)."""
+        return self.duration_s if self.period_s is None else self.period_s
+
+    def _fade_out(self):
+        return self.fade_s if self.fade_out_s is None else self.fade_out_s
 
     def frequencies_hz(self) -> np.ndarray:
-        """The excited frequencies (multiples of 1 / duration_s inside the band)."""
-        k = np.arange(1, int(math.floor(self.f_high_hz * self.duration_s + 1e-9)) + 1)
-        return k[k >= self.f_low_hz * self.duration_s - 1e-9] / self.duration_s
+        """The excited frequencies (multiples of 1 / period inside the band)."""
+        period = self.period()
+        k = np.arange(1, int(math.floor(self.f_high_hz * period + 1e-9)) + 1)
+        return k[k >= self.f_low_hz * period - 1e-9] / period
+
+    def steady_window_s(self, periods: int) -> tuple:
+        """``(t_from, t_to)``: the last ``periods`` whole periods of the input before its fade-out, where
+        the response is periodic if the fade-in's transient has died out before ``t_from``."""
+        if isinstance(periods, bool) or not isinstance(periods, int) or periods < 1:
+            raise InputError("BandLimitedRandom", "periods", f"must be an integer >= 1, got {periods!r}")
+        t_to = self.t_start_s + self.duration_s - self._fade_out()
+        t_from = t_to - periods * self.period()
+        if t_from < self.t_start_s + self.fade_s - 1e-9:
+            raise InputError("BandLimitedRandom", "periods", f"{periods} periods of {self.period():g} s do not fit "
+                             f"between the fade-in and the fade-out of the {self.duration_s:g} s input")
+        return t_from, t_to
+
+    def _envelope(self, tau):
+        return _fade(tau, self.duration_s, self.fade_s, self._fade_out())
 
     def __call__(self, t: float) -> float:
-        ts, xs = self._table
-        if t < ts[0] or t > ts[-1]:
+        tau = t - self.t_start_s
+        if tau < 0.0 or tau > self.duration_s:
             return 0.0
-        return _interp_scalar(ts, xs, t)
+        ts, xs = self._table
+        x = _interp_scalar(ts, xs, math.fmod(tau, ts[-1]))
+        if tau < self.fade_s or tau > self.duration_s - self._fade_out():
+            x *= float(self._envelope(np.array([tau]))[0])
+        return x
 
     def sample(self, t) -> np.ndarray:
         ts, xs = self._table
-        return np.interp(np.asarray(t, float), ts, xs, left=0.0, right=0.0)
+        tau = np.asarray(t, float) - self.t_start_s
+        x = np.interp(np.mod(tau, ts[-1]), ts, xs) * self._envelope(tau)
+        return np.where((tau >= 0.0) & (tau <= self.duration_s), x, 0.0)
 
 
-def _fade(tau, duration, fade):
-    w = np.ones_like(tau)
-    if fade > 0.0:
-        w = np.minimum(w, 0.5 - 0.5 * np.cos(np.pi * np.clip(tau / fade, 0.0, 1.0)))
-        w = np.minimum(w, 0.5 - 0.5 * np.cos(np.pi * np.clip((duration - tau) / fade, 0.0, 1.0)))
+def _fade(tau, duration, fade_in, fade_out):
+    w = np.ones(np.shape(tau))
+    if fade_in > 0.0:
+        w = np.minimum(w, 0.5 - 0.5 * np.cos(np.pi * np.clip(tau / fade_in, 0.0, 1.0)))
+    if fade_out > 0.0:
+        w = np.minimum(w, 0.5 - 0.5 * np.cos(np.pi * np.clip((duration - tau) / fade_out, 0.0, 1.0)))
     return w
 
 

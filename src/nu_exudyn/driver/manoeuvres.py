@@ -53,7 +53,7 @@ _KINDS = {
     "ramp": (Ramp, {"rate_per_s"}, {"t_start_s", "duration_s", "offset"}),
     "sine": (Sine, {"amplitude", "frequency_hz"}, {"t_start_s", "periods", "phase_deg", "offset"}),
     "random": (BandLimitedRandom, {"f_low_hz", "f_high_hz", "duration_s", "seed"},
-               {"rms", "peak", "t_start_s", "fade_s"}),
+               {"rms", "peak", "t_start_s", "fade_s", "period_s", "fade_out_s"}),
 }
 _TOP = {"name", "title", "standard", "source", "steering_mode", "cruise_control", "duration_s",
         "conditions", "path", "description", *CHANNELS}

@@ -15,9 +15,10 @@ import numpy as np
 
 from ..analysis import handling
 from ..driver.crosswind import CrosswindZone, side_force_N
-from ..driver.inputs import BandLimitedRandom, Step
+from ..driver.inputs import Step
 from ..driver.manoeuvres import load_manoeuvre
 from ..driver.paths import iso3888_1_gates
+from ..errors import InputError
 
 DEG = 180.0 / math.pi
 #: measured: the 1.7 Hz roll/yaw response is the same at 1 and 2 ms (see report); and the random steer at
@@ -213,27 +214,45 @@ def _driver(car, man, preview_s=DRIVER_PREVIEW_S):
 
 # --- ISO 7401 random steer -------------------------------------------------------------------------
 
-def point_random_steer(load_state, timing: Timing, segment_s=20.0):
-    """H1 over Welch segments of ``segment_s`` (20 s: 0.05 Hz resolution, ample below 4 Hz)."""
+def point_random_steer(load_state, timing: Timing):
+    """H1 over the last ``conditions.analysed_periods_count`` whole periods of the file's multisine, one
+    period a segment, boxcar window, no overlap (vehicle/manoeuvres/iso7401-random-steer.toml): exact
+    at the excited lines for a linear car once its response is periodic, the averages over periods
+    carrying what is not periodic into the coherence. A run shorter than the file's (quick) drives a
+    multisine of the same band, peak and count of analysed periods, its period, lead-in and fade-in
+    scaled down to fit (lines from 1 / period)."""
     man = load_manoeuvre("iso7401-random-steer")
     sig = man.inputs.steering_wheel_rad
+    key = "conditions.analysed_periods_count"
+    count = man.condition("analysed_periods_count")
+    if count != int(count) or count < 1:
+        raise InputError(man.file or man.name, key, f"must be a whole number >= 1, got {count!r}")
+    count = int(count)
     duration = timing.duration_s - timing.settle_s
-    seg = min(segment_s, duration / 2.0)
-    if duration < sig.duration_s:
-        # quick runs: a shorter multisine of the same band and peak, its period one Welch segment
-        sig = BandLimitedRandom(max(sig.f_low_hz, 1.0 / seg), sig.f_high_hz, duration, sig.seed, peak=sig.peak,
-                                t_start_s=timing.settle_s)
+    if duration < sig.duration_s - 1e-9:
+        scale = duration / sig.duration_s
+        period = round(sig.period() * scale / RECORD_S) * RECORD_S    # whole records per segment
+        sig = replace(sig, f_low_hz=max(sig.f_low_hz, 1.0 / period), duration_s=duration, period_s=period,
+                      t_start_s=timing.settle_s, fade_s=sig.fade_s * scale)
+    try:
+        t_from, _ = sig.steady_window_s(count)
+    except InputError as exc:
+        raise InputError(man.file or man.name, key, exc.message) from None
     man = man.with_inputs(steering_wheel_rad=sig)
     car = _car(load_state)
     res = _drive(car, man, t_end_s=timing.duration_s)
     t = res["time"]
-    keep = (t >= sig.t_start_s) & (t <= sig.t_start_s + sig.duration_s)
-    ts = t[keep]
-    ts = ts[0] + RECORD_S * np.arange(ts.size)     # the recorded times, rounded onto their grid
+    per_segment = int(round(sig.period() / RECORD_S))
+    i0 = int(np.searchsorted(t, t_from - 0.5 * RECORD_S))
+    keep = slice(i0, i0 + count * per_segment)
+    if i0 + count * per_segment > t.size:
+        raise InputError("point_random_steer", "timing", f"the run ends at {t[-1]:g} s, before the "
+                         f"last analysed period ({t_from:g} s + {count} x {sig.period():g} s)")
+    ts = t[i0] + RECORD_S * np.arange(count * per_segment)     # the recorded times, rounded onto their grid
     f_max = man.condition("frequency_max_hz")
     fr = handling.random_steer_frfs(ts, res["delta_sw_rad"][keep], res["yaw_rate_radps"][keep],
                                     res["ay_body_mps2"][keep], res["roll_rad"][keep], f_max_hz=f_max,
-                                    nperseg=int(round(seg / RECORD_S)))
+                                    nperseg=per_segment, window="boxcar", overlap=0.0, f_min_hz=sig.f_low_hz)
     f = fr["frequency_hz"]
     rows = []
     for q, unit in (("yaw_rate_per_steer_gain_1_per_s", "1/s"), ("yaw_rate_per_steer_phase_deg", "deg"),
@@ -245,7 +264,7 @@ def point_random_steer(load_state, timing: Timing, segment_s=20.0):
                 "frequency", "Hz")
     lo, hi = man.condition("coherence_band_low_hz"), man.condition("coherence_band_high_hz")
     band = (f >= lo) & (f <= hi)
-    metrics = [("max_abs_ay", float(np.max(np.abs(res["ay_body_mps2"][keep]))), "m/s^2"),
+    metrics = [("max_abs_ay", float(np.max(np.abs(res["ay_body_mps2"][t >= sig.t_start_s]))), "m/s^2"),
                ("speed_mean", float(np.mean(res["v_body_mps"][keep])) * 3.6, "km/h")]
     for name in ("yaw_rate_per_steer", "ay_per_steer", "roll_per_ay"):
         metrics.append((f"{name}_min_coherence_{lo:g}_{hi:g}hz", float(np.min(fr[f"{name}_coherence"][band]))
