@@ -75,7 +75,7 @@ def test_the_point_reads_h1_at_the_multisine_lines_over_whole_periods(linear_car
 
 def test_a_bad_count_of_analysed_periods_names_the_file_and_key(linear_car, monkeypatch):
     man = load_manoeuvre("iso7401-random-steer")
-    for count in (2.5, 0.0, 4.0):     # 4 periods of 20 s do not fit after the fade-in of the 65 s input
+    for count in (2.5, 0.0, 3.0):     # 3 periods of 20 s do not fit after the fade-in of the 45 s input
         bad = replace(man, conditions=tuple((k, count if k == "analysed_periods_count" else v)
                                             for k, v in man.conditions))
         monkeypatch.setattr(mt, "load_manoeuvre", lambda name, bad=bad: bad)

@@ -52,8 +52,8 @@ _TESTS = {
         "iso4138-steady-circular", "Figs. 3.18, 3.20",
         "Steady-state circular test, R = 100 m: steering-wheel angle, side slip and roll against a_y"),
     "iso7401-random-steer": _Test(
-        # the file's run: 2 s straight, then the input (5 s lead-in + 3 analysed periods of 20 s)
-        mt.point_random_steer, [(ls,) for ls in LOAD_STATES], [("unloaded",)], mt.Timing(2.0, 67.0),
+        # the file's run: 2 s straight, then the input (5 s lead-in + 2 analysed periods of 20 s)
+        mt.point_random_steer, [(ls,) for ls in LOAD_STATES], [("unloaded",)], mt.Timing(2.0, 47.0),
         mt.Timing(0.5, 6.5), "iso7401-random-steer", "Figs. 3.19, 3.21",
         "Random steer at 100 km/h: yaw rate / steer, a_y / steer, roll / a_y (H1, coherence), 0-4 Hz"),
     "iso3888-lane-change": _Test(
