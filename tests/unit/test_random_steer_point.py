@@ -58,8 +58,8 @@ def test_the_point_reads_h1_at_the_multisine_lines_over_whole_periods(linear_car
     assert f == pytest.approx(sig.frequencies_hz()[sig.frequencies_hz() <= 4.0 + 1e-9])
     truth = BIKE.frf(man.speed_mps, f)
     # full: exact but for the model's input being linear between the 100 Hz samples (0.5 % at 4 Hz);
-    # quick (a smoke test): its 0.45 s lead-in leaves some of the fade-in's transient in (13 % on roll)
-    tol = 0.2 if quick else 0.01
+    # quick (a smoke test): its 0.67 s lead-in leaves some of the fade-in's transient in (3.5 % on roll)
+    tol = 0.1 if quick else 0.01
     assert gain == pytest.approx(np.abs(truth["yaw_rate_per_steer"]), rel=tol)
     _, ay_gain = _curve(out, "ay_per_steer_gain_mps2_per_deg")
     assert ay_gain == pytest.approx(np.abs(truth["ay_per_steer"]) * math.pi / 180, rel=tol)
