@@ -43,7 +43,7 @@ def test_chapter5_rows_cover_both_models_and_tyres(quick_report):
     assert set(df[df["model"] == "fixed_axle"]["tyre_model"]) == {"single_point", "rigid_ring"}
     assert len(set(df["phase_rad"].round(6))) == 4
     html = (out / "index.html").read_text()
-    assert "the quarter car is not run in this study" in html
+    assert "quarter car is not run in this study" in html
 
 
 def test_ring_rows_compared_between_the_cars():
