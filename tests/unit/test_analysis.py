@@ -55,3 +55,34 @@ def test_revolutions_refuse_an_end_beyond_the_record():
     phi = np.linspace(0, 6 * math.pi, 1000)
     with pytest.raises(ValueError):
         revolutions(phi, np.zeros(1000), 2, end=7 * math.pi)
+
+
+def test_cubic_resampling_meets_its_error_bound_on_sparse_uneven_records():
+    """Records ~45 a revolution at uneven spacing (an adaptive integrator's steps), one of them repeated
+    (a run's start sample): the spline keeps an order-m sine within 5 (m h)^4 / 384 of its amplitude,
+    h the largest spacing, where linear interpolation loses up to (m h)^2 / 8 (both bounds analytic)."""
+    rng = np.random.default_rng(1)
+    steps = rng.uniform(0.7, 1.0, 160) * (2 * math.pi / 45)
+    phi = np.concatenate([[0.0], np.cumsum(steps)])
+    phi = np.insert(phi, 50, phi[50])
+    h = float(np.max(np.diff(phi)))
+    exact = lambda p: 5.0 + 2.0 * np.sin(p + 0.3) + 0.4 * np.sin(3 * p - 1.0)  # noqa: E731
+    end = phi[-1] - 0.2
+    grid = end - 4 * math.pi + np.arange(2 * 720) * (2 * math.pi / 720)
+    truth = exact(grid).reshape(2, 720)
+    cubic = revolutions(phi, exact(phi), 2, end=end, kind="cubic")
+    linear = revolutions(phi, exact(phi), 2, end=end)
+    bound = lambda m, amp, p: amp * (m * h) ** p  # noqa: E731
+    assert np.max(np.abs(cubic - truth)) < 5 / 384 * (bound(1, 2.0, 4) + bound(3, 0.4, 4))
+    assert np.max(np.abs(cubic - truth)) < 1e-4 * np.ptp(truth)
+    assert np.max(np.abs(linear - truth)) > 1e-3 * np.ptp(truth)       # what the spline is for
+    assert harmonics(cubic, (1, 3))[3][0] == pytest.approx(0.4, rel=1e-4)
+
+
+def test_unknown_resampling_is_refused():
+    from nu_exudyn.errors import InputError
+    from nu_exudyn.rigs.steady import Periodicity
+    with pytest.raises(ValueError):
+        revolutions(np.linspace(0, 13, 100), np.zeros(100), 2, kind="quadratic")
+    with pytest.raises(InputError):
+        Periodicity(resampling="quadratic")

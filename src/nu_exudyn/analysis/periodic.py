@@ -6,13 +6,22 @@ import numpy as np
 SAMPLES_PER_REV = 720
 
 
+RESAMPLING = ("linear", "cubic")
+
+
 def revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int = 2, n_per_rev: int = SAMPLES_PER_REV,
-                end: float = None) -> np.ndarray:
+                end: float = None, kind: str = "linear") -> np.ndarray:
     """The last ``n_rev`` whole revolutions of x, resampled on a uniform angle grid: shape (n_rev, n_per_rev).
 
     Revolutions are counted back from ``end`` (default: the last recorded angle), so every row covers
-    exactly 2 pi of phi.
+    exactly 2 pi of phi. ``kind``: "linear" interpolation between the records, or "cubic" (a not-a-knot
+    cubic spline through them). Between records h apart in angle, a sine of order m is off by up to
+    (m h)^2 / 8 of its amplitude linearly, 5 (m h)^4 / 384 with the spline: records of a smooth state
+    ~45 a revolution (150 km/h, 1 ms steps) lose ~2e-3 of its order-1 amplitude linearly, ~5e-6 with
+    the spline.
     """
+    if kind not in RESAMPLING:
+        raise ValueError(f"resampling must be one of {RESAMPLING}, got {kind!r}")
     phi = np.asarray(phi, float)
     end = phi[-1] if end is None else float(end)
     start = end - 2 * math.pi * n_rev
@@ -22,7 +31,25 @@ def revolutions(phi: np.ndarray, x: np.ndarray, n_rev: int = 2, n_per_rev: int =
         raise ValueError(f"record covers {(phi[-1] - phi[0]) / (2 * math.pi):.2f} revolutions, "
                          f"need {n_rev} ending at {end:.3f} rad")
     grid = start + np.arange(n_rev * n_per_rev) * (2 * math.pi / n_per_rev)
-    return np.interp(grid, phi, np.asarray(x, float)).reshape(n_rev, n_per_rev)
+    x = np.asarray(x, float)
+    if kind == "cubic":
+        return _spline(phi, x, grid).reshape(n_rev, n_per_rev)
+    return np.interp(grid, phi, x).reshape(n_rev, n_per_rev)
+
+
+def _spline(phi: np.ndarray, x: np.ndarray, grid: np.ndarray) -> np.ndarray:
+    """Cubic spline of x(phi) on ``grid``, fitted to the records spanning it (and 3 more each side, so
+    that the end conditions act outside the grid); records that do not advance the angle (a run's
+    repeated start sample) are dropped."""
+    from scipy.interpolate import CubicSpline
+    lo = max(int(np.searchsorted(phi, grid[0], side="right")) - 4, 0)
+    hi = min(int(np.searchsorted(phi, grid[-1], side="left")) + 4, len(phi))
+    p, y = phi[lo:hi], x[lo:hi]
+    keep = np.concatenate([[True], np.diff(p) > 0])
+    p, y = p[keep], y[keep]
+    if len(p) < 4:
+        return np.interp(grid, p, y)
+    return CubicSpline(p, y)(grid)
 
 
 def last_whole_turn(phi: np.ndarray) -> float:

@@ -55,8 +55,8 @@ import math
 
 import numpy as np
 
-from ..analysis.periodic import (harmonics, last_whole_turn, peak_to_peak, periodicity_error, remove_trend,
-                                 revolutions)
+from ..analysis.periodic import (RESAMPLING, harmonics, last_whole_turn, peak_to_peak, periodicity_error,
+                                 remove_trend, revolutions)
 from ..errors import InputError
 from ..models.effects import CHANNELS
 from ..results import Result
@@ -82,6 +82,8 @@ class Periodicity:
     solve_every: int = 0             # > 0: solve for the periodic state (module docstring): RRE jump after
                                      # this many revolutions without meeting the tolerance
     max_revolutions: int = 40        # solve mode: revolutions simulated at most (then reported failed)
+    resampling: str = "linear"       # how the recorded states go onto the angle grid (analysis.periodic.
+                                     # revolutions): "cubic" for records far apart in angle (large steps)
 
     def __post_init__(self):
         own = "Periodicity"
@@ -101,6 +103,8 @@ class Periodicity:
             raise InputError(own, "solve_every", f"must be 0 (wait) or an integer >= 2, got {self.solve_every!r}")
         if int(self.max_revolutions) != self.max_revolutions or self.max_revolutions < self.n_rev + 1:
             raise InputError(own, "max_revolutions", f"must be an integer >= n_rev + 1, got {self.max_revolutions!r}")
+        if self.resampling not in RESAMPLING:
+            raise InputError(own, "resampling", f"must be one of {RESAMPLING}, got {self.resampling!r}")
 
 
 DEFAULT = Periodicity()
@@ -193,10 +197,10 @@ def analyse(rig, res, rule: Periodicity, n: int, T: float):
     angle = 2 * math.pi * t / T if rule.excitation_period_s else np.asarray(res["phi"], float)
     end = last_whole_turn(angle) if rule.aligned else angle[-1]
     chans = {k: np.asarray(res[k], float) for k in rig.state_channels}
-    raw = {k: revolutions(angle, x, n, end=end) for k, x in chans.items()}
+    raw = {k: revolutions(angle, x, n, end=end, kind=rule.resampling) for k, x in chans.items()}
     raw_out = rig.output_channels(raw)
     if rule.detrend:
-        t_rows = revolutions(angle, t, n, end=end)
+        t_rows = revolutions(angle, t, n, end=end, kind=rule.resampling)
         outputs = {k: remove_trend(t_rows, np.asarray(x, float)) for k, x in raw_out.items()}
     else:
         outputs = raw_out
