@@ -54,6 +54,7 @@ def test_a_point_short_of_its_tolerance_is_reported_not_converged(bias_ply):
     st = steady_point(rig, with_rule(rig, tolerance=1e-9, max_extensions=0))
     assert not st.converged and not st.scalars()["converged"]
     res = st.result
-    own = max(periodicity_error(revolutions(res["phi"], res[k], 2), 1.0) for k in ("Fx", "Fz"))
+    kind = rig.periodicity.resampling
+    own = max(periodicity_error(revolutions(res["phi"], res[k], 2, kind=kind), 1.0) for k in ("Fx", "Fz"))
     assert st.periodicity_error == pytest.approx(own, rel=0.05)
     assert st.periodicity_error > 1e-9 and st.extensions == 0

@@ -11,7 +11,7 @@ is an ODE2 node with the sidewall matrices plus the tread ODE1.
 Forces reported (Fx, Fz) are those on the rim, what the axle measures: the contact forces plus the
 unbalance for the single-point tyre, the sidewall forces for the ring.
 """
-from dataclasses import dataclass, asdict
+from dataclasses import dataclass, asdict, replace
 import math
 
 import exudyn as exu
@@ -19,9 +19,10 @@ import numpy as np
 
 from ..errors import InputError
 from ..models.contact import ContactLaw
+from ..models.nonuniformity import Nonuniformity
 from ..models.tyre_body import SinglePoint, tyre_body
 from ..results import Result
-from ._inplane import InPlaneSystem, block_arrays, place
+from ._inplane import InPlaneSystem, block_arrays, harmonic_balance_start, place
 from .steady import DEFAULT as STEADY_RULE, ORDERS as STEADY_ORDERS, point_status, steady_point, with_rule
 
 
@@ -29,11 +30,36 @@ from .steady import DEFAULT as STEADY_RULE, ORDERS as STEADY_ORDERS, point_statu
 class SolverSettings:
     """Integration settings of the fixed-axle rig (part of every cache key)."""
 
-    relative_tolerance: float = 1e-7
-    absolute_tolerance: float = 1e-10
-    steps_per_period_max: float = 25.0    # cap on the step: the period of the highest significant
-                                          # excitation order / this (states are resampled by angle)
-    max_step_s: float = 1e-3              # and never more than this (resolves the ~50 Hz wheel mode)
+    # What sets the steps (measured against rtol 1e-9 with 0.25 ms and 100 steps a period, runout and
+    # 'peak' at 2-150 km/h on both rigs and tyre bodies, tests/integration/test_inplane_step_accuracy).
+    # The states are resampled by angle with a cubic spline (the rigs' periodicity, resampling="cubic"):
+    # linearly, even the former 1 ms / 25 a period were off by up to 8e-4 (Fx_pp at 150 km/h, ~45
+    # records a revolution).
+    relative_tolerance: float = 1e-6      # DOPRI5's local error per step: sets only the ring's steps
+                                          # (the single point's follow the caps below); amplitudes within
+                                          # 1e-4 of the reference, 1e-7 took 1.3-1.6x the ring's steps
+    absolute_tolerance: float = 1e-10     # the ring's x displacement is ~1e-5 m: the floor stays below it
+    steps_per_period_max: float = 20.0    # cap on the step: the period of the highest significant
+                                          # excitation order / this. A cubic spline through 20 records
+                                          # a period loses at most 5 (2 pi / 20)^4 / 384 = 1.3e-4 of
+                                          # that order's amplitude (linear interpolation: 1.2e-2)
+    steps_per_revolution_min: float = 180.0   # and a revolution / this: the records' spacing in wheel
+                                          # angle sets the block-to-block scatter of the resampled forces
+                                          # whatever the tolerance (single point, runout, rtol 1e-6..1e-9:
+                                          # max |dFx| 7e-5 N at 9 mrad, 4e-4 N at 18, 1e-3 N at 36, 5e-3 N
+                                          # at 71, alike at 10-80 km/h); 35 mrad keeps it at 2.3e-4 of Fx_pp
+                                          # where Fx cancels (40 km/h, 3.6 N), under the 1e-3 tolerance
+    max_step_s: float = 1e-2              # and never more than this: the single point's wheel-tread
+                                          # mode (30 Hz, |lambda| = 189 1/s) has |h lambda| = 1.9 there,
+                                          # inside DOPRI5's stability region (~3.3 on the imaginary
+                                          # axis); what a mode is excited to, the error control resolves
+                                          # (the former 1 ms cap: 10x the steps at 2 km/h); the ring's
+                                          # faster modes bound its own steps (~1.5 ms)
+
+    def max_step(self, period_s: float, revolution_s: float) -> float:
+        """The step cap of a run: ``period_s`` the period of the highest significant order,
+        ``revolution_s`` the wheel's."""
+        return min(self.max_step_s, period_s / self.steps_per_period_max, revolution_s / self.steps_per_revolution_min)
 
     def as_dict(self):
         return asdict(self)
@@ -58,6 +84,10 @@ class FixedAxleRig:
     ``body``: a :class:`~nu_exudyn.models.tyre_body.TyreBody`; None: the single-point tyre carrying
     ``law`` (the body's own law is used otherwise, ``law`` only names the tyre set then).
     """
+
+    #: the one rule at its 0.1 % tolerance; the records are the integrator's steps, resampled by a cubic
+    #: spline (SolverSettings: the steps are not made small for a linear interpolation's sake)
+    periodicity = replace(STEADY_RULE, resampling="cubic")
 
     def __init__(self, law: ContactLaw, Iw_kgm2: float, speed_mps: float,
                  axle: AxleMotion = AxleMotion(), solver: SolverSettings = SolverSettings(), body=None):
@@ -96,7 +126,7 @@ class FixedAxleRig:
     def run(self, t_end: float, x0, period_s: float) -> Result:
         """Integrate from state x0 = [coordinates, their rates, u] over [0, t_end]; record every step."""
         s, V = self.solver, self.V
-        t, q, v, u = self.system.run(t_end, x0, min(s.max_step_s, period_s / s.steps_per_period_max), s,
+        t, q, v, u = self.system.run(t_end, x0, s.max_step(period_s, 2 * math.pi * self.law.re0_m / V), s,
                                      f"fixed axle ({self.body.name}), V = {V:.3f} m/s")
         states = {**{k: q[i] for i, k in enumerate(self.names)}, **{k + "_t": v[i] for i, k in enumerate(self.names)},
                   "u": u, "r": np.array([self.axle.r(self.r_nom, ti_) for ti_ in t])}
@@ -158,12 +188,22 @@ class FixedAxleRig:
             # solution, so that little transient is left
             lin, x0 = _linear_start(self.law, self.Iw, self.V, self.axle)
             return x0, SETTLE_FACTOR / lin.slowest_decay_rate, lin.Omega0
-        # the body's static position under Fz0, free rolling; settle over its slowest modes and the
-        # wheel-tread mode (V / 2 sigma of the whole tyre)
+        # the body's static position under Fz0, free rolling (the uniform tyre's equilibrium), plus the
+        # linearised rig's periodic response to the non-uniformity (harmonic balance, as the quarter
+        # car's start); then, as for the single point, wait until 1 % of what the linearisation leaves
+        # is left, over the body's slowest modes and the wheel-tread mode (V / 2 sigma of the whole
+        # tyre). From the static state alone the first window missed the tolerance at 4-40 km/h
+        # (runout, 'peak' at 10) and was extended, 3x the simulated time: 59.6 s against 42.4 s on
+        # runout and 'peak' at 2-150 km/h
         Om0 = self.V / self.law.re0_m
         q_own, v_own = self.body.static_state(self.tyre.Fz0_N, Om0)
+        x0 = [0.0, *q_own, Om0, *v_own, 0.0]
+        if not self.law.nonuniformity.is_uniform:
+            uniform = FixedAxleRig(self.law, self.Iw, self.V, solver=self.solver,
+                                   body=type(self.body)(self.tyre, Nonuniformity()))
+            x0 = harmonic_balance_start(self.system, uniform.system, x0, Om0)
         rates = self.body.decay_rates() + [self.V / (2 * self.tyre.sigma_kappa_m)]
-        return [0.0, *q_own, Om0, *v_own, 0.0], SETTLE_FACTOR / min(rates), Om0
+        return x0, SETTLE_FACTOR / min(rates), Om0
 
     def body_frequencies_fixed_rim_hz(self) -> np.ndarray:
         """In-plane natural frequencies of the tyre body on a fixed (non-rotating) rim, no road contact,

@@ -47,7 +47,7 @@ class QuarterCarRig(RevolutionMap):
     #: the issue's stated tolerance (1 % of peak-to-peak, as the full car's). The fixed axle's 0.1 % is
     #: below what the measure resolves here: runout + stiffness at 140 km/h stays at 0.13 % after 137 s
     #: simulated (block-to-block scatter of the angle resampling, not a transient that waiting removes)
-    periodicity = Periodicity(tolerance=0.01, solve_every=SOLVE_EVERY, max_revolutions=80)
+    periodicity = Periodicity(tolerance=0.01, solve_every=SOLVE_EVERY, max_revolutions=80, resampling="cubic")
     linear_start = True      # start on the linearised car's periodic response (else from static equilibrium)
 
     def __init__(self, tyre: TyreParams | None = None, nonuniformity: Nonuniformity | None = None,
@@ -138,7 +138,7 @@ class QuarterCarRig(RevolutionMap):
 
     def run(self, t_end: float, x0, period_s: float) -> Result:
         s = self.solver
-        t, q, v, u = self._system().run(t_end, x0, min(s.max_step_s, period_s / s.steps_per_period_max), s,
+        t, q, v, u = self._system().run(t_end, x0, s.max_step(period_s, 2 * math.pi / self.Omega0), s,
                                         f"quarter car ({self.tyre_model}), V = {self.V:.3f} m/s")
         states = {f"q{i}": q[i] for i in range(self.n)}
         states.update({f"v{i}": v[i] for i in range(self.n)})

@@ -1,0 +1,52 @@
+"""The fixed axle's and the quarter car's integration settings (rigs.fixed_axle.SolverSettings, used by
+both) against a tight integration computed here: the same rig and periodicity rule, DOPRI5 at rtol 1e-9
+with steps of at most 0.25 ms, 100 a period of the highest significant order and 1/720 of a revolution. The amplitudes must
+agree to 2e-4 of themselves (pp) or of the channel's peak-to-peak (order 1: a narrow 'peak' profile's
+order-1 Fx is ~1 % of its pp), well inside the fixed axle's 1e-3 periodicity tolerance."""
+import pytest
+
+from nu_exudyn import ContactLaw, load_tyre
+from nu_exudyn.models.catalogue import named_nonuniformity
+from nu_exudyn.rigs.fixed_axle import SolverSettings, make_rig, steady_state
+from nu_exudyn.rigs.quarter_car import QuarterCarRig
+
+KMH = 1 / 3.6
+TIGHT = SolverSettings(relative_tolerance=1e-9, max_step_s=2.5e-4, steps_per_period_max=100.0,
+                       steps_per_revolution_min=720.0)
+REL = 2e-4
+
+# the default run: one point of each rig and body where the production settings take their largest
+# steps for the amplitude's order (high speed); the whole grid is slow (the tight 2 km/h runs: ~5 s each)
+DEFAULT = [("fixed_axle", "single_point", "runout", 150.0), ("fixed_axle", "rigid_ring", "peak", 80.0),
+           ("quarter_car", "single_point", "peak", 80.0), ("quarter_car", "rigid_ring", "runout", 80.0)]
+GRID = [(m, tm, name, v) for m in ("fixed_axle", "quarter_car") for tm in ("single_point", "rigid_ring")
+        for name in ("runout", "peak") for v in (2.0, 10.0, 80.0, 150.0)]
+CASES = [pytest.param(*c, id="-".join(map(str, c))) for c in DEFAULT] + [
+    pytest.param(*c, id="-".join(map(str, c)), marks=pytest.mark.slow) for c in GRID if c not in DEFAULT]
+
+
+@pytest.fixture(scope="module")
+def tyre():
+    return load_tyre("radial_vehicle")
+
+
+def point(tyre, model, tyre_model, name, speed_kmh, solver):
+    nonuni = named_nonuniformity(name, tyre, None)
+    if model == "fixed_axle":
+        rig = make_rig(ContactLaw(tyre, nonuni), tyre.Iw_nonuniformity_kgm2, speed_kmh * KMH, tyre_model, solver)
+    else:
+        rig = QuarterCarRig(tyre, nonuni, speed_kmh * KMH, tyre_model, solver=solver)
+    return steady_state(rig)
+
+
+@pytest.mark.parametrize("model, tyre_model, name, speed_kmh", CASES)
+def test_amplitudes_equal_a_tight_integration(tyre, model, tyre_model, name, speed_kmh):
+    ours = point(tyre, model, tyre_model, name, speed_kmh, SolverSettings())
+    ref = point(tyre, model, tyre_model, name, speed_kmh, TIGHT)
+    assert ours["converged"] and ref["converged"]
+    assert ours["steps"] < ref["steps"]
+    for ch in ("Fx", "Fz"):
+        pp = ref[f"{ch}_pp_N"]
+        assert ours[f"{ch}_pp_N"] == pytest.approx(pp, rel=REL), ch
+        h1 = ref[f"{ch}_h1_N"]
+        assert abs(ours[f"{ch}_h1_N"] - h1) <= REL * max(h1, pp), ch
