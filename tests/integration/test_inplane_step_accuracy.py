@@ -1,8 +1,9 @@
 """The fixed axle's and the quarter car's integration settings (rigs.fixed_axle.SolverSettings, used by
 both) against a tight integration computed here: the same rig and periodicity rule, DOPRI5 at rtol 1e-9
-with steps of at most 0.25 ms, 100 a period of the highest significant order and 1/720 of a revolution. The amplitudes must
-agree to 2e-4 of themselves (pp) or of the channel's peak-to-peak (order 1: a narrow 'peak' profile's
-order-1 Fx is ~1 % of its pp), well inside the fixed axle's 1e-3 periodicity tolerance."""
+with steps of at most 0.25 ms, 1/100 of a period of the highest significant order and 1/720 of a
+revolution. The amplitudes of Fx, Fz (and the quarter car's body acceleration) must agree to 2e-4 of
+themselves (pp) or of the output's peak-to-peak (order 1: a narrow 'peak' profile's order-1 Fx is ~1 %
+of its pp), well inside the fixed axle's 1e-3 periodicity tolerance."""
 import pytest
 
 from nu_exudyn import ContactLaw, load_tyre
@@ -15,10 +16,12 @@ TIGHT = SolverSettings(relative_tolerance=1e-9, max_step_s=2.5e-4, steps_per_per
                        steps_per_revolution_min=720.0)
 REL = 2e-4
 
-# the default run: one point of each rig and body where the production settings take their largest
-# steps for the amplitude's order (high speed); the whole grid is slow (the tight 2 km/h runs: ~5 s each)
-DEFAULT = [("fixed_axle", "single_point", "runout", 150.0), ("fixed_axle", "rigid_ring", "peak", 80.0),
-           ("quarter_car", "single_point", "peak", 80.0), ("quarter_car", "rigid_ring", "runout", 80.0)]
+# the default run: one point of each rig and body at high speed, where the records are fewest a
+# revolution (the former settings, linearly resampled: Fx_pp 4.4e-4 and 2.3e-4 off at the first and the
+# third); the whole grid
+# is slow (the tight runs at 2 km/h: 6-16 s each)
+DEFAULT = [("fixed_axle", "single_point", "runout", 150.0), ("fixed_axle", "rigid_ring", "runout", 150.0),
+           ("quarter_car", "single_point", "peak", 150.0), ("quarter_car", "rigid_ring", "runout", 80.0)]
 GRID = [(m, tm, name, v) for m in ("fixed_axle", "quarter_car") for tm in ("single_point", "rigid_ring")
         for name in ("runout", "peak") for v in (2.0, 10.0, 80.0, 150.0)]
 CASES = [pytest.param(*c, id="-".join(map(str, c))) for c in DEFAULT] + [
@@ -45,8 +48,9 @@ def test_amplitudes_equal_a_tight_integration(tyre, model, tyre_model, name, spe
     ref = point(tyre, model, tyre_model, name, speed_kmh, TIGHT)
     assert ours["converged"] and ref["converged"]
     assert ours["steps"] < ref["steps"]
-    for ch in ("Fx", "Fz"):
-        pp = ref[f"{ch}_pp_N"]
-        assert ours[f"{ch}_pp_N"] == pytest.approx(pp, rel=REL), ch
-        h1 = ref[f"{ch}_h1_N"]
-        assert abs(ours[f"{ch}_h1_N"] - h1) <= REL * max(h1, pp), ch
+    outputs = ("Fx_{}_N", "Fz_{}_N") + (("az_body_{}_mps2",) if model == "quarter_car" else ())
+    for ch in outputs:
+        pp = ref[ch.format("pp")]
+        assert ours[ch.format("pp")] == pytest.approx(pp, rel=REL), ch
+        h1 = ref[ch.format("h1")]
+        assert abs(ours[ch.format("h1")] - h1) <= REL * max(h1, pp), ch
