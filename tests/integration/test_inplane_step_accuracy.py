@@ -18,8 +18,7 @@ REL = 2e-4
 
 # the default run: one point of each rig and body at high speed, where the records are fewest a
 # revolution (the former settings, linearly resampled: Fx_pp 4.4e-4 and 2.3e-4 off at the first and the
-# third); the whole grid
-# is slow (the tight runs at 2 km/h: 6-16 s each)
+# third); the whole grid is slow (the tight runs at 2 km/h: 6-16 s each)
 DEFAULT = [("fixed_axle", "single_point", "runout", 150.0), ("fixed_axle", "rigid_ring", "runout", 150.0),
            ("quarter_car", "single_point", "peak", 150.0), ("quarter_car", "rigid_ring", "runout", 80.0)]
 GRID = [(m, tm, name, v) for m in ("fixed_axle", "quarter_car") for tm in ("single_point", "rigid_ring")
