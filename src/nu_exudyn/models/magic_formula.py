@@ -361,6 +361,12 @@ def _combined(m, c, kappa, alpha, gamma, Fz):
                        Kx, lateral)
 
 
+def _combined_fx(m, c, kappa, alpha, gamma, Fz):
+    """Fx of :func:`_combined` alone (the same operations, so the same number), for Fz > 0 and limited inputs."""
+    dfz = (Fz - c.Fz0p) / c.Fz0p
+    return _gxa(m, c, kappa, alpha, gamma, dfz) * _fx0(m, c, kappa, Fz, gamma, dfz)[0]
+
+
 def _trail_force(m, c, alpha, Fz, gamma, dfz, Fy0):
     """The pure side force the pneumatic trail multiplies: Fy0 itself (PAC2002); for MF 6.x Fy0 at zero
     camber (eq. 4.E32 of Pacejka 2012, Mz0' = -t Fy0(gamma = 0), kept under combined slip as MFeval does)."""
@@ -445,6 +451,14 @@ class MagicFormulaTyre:
         s = self._mirror
         Fx, Fy, Mz = _combined(_MATH, c, *_limit(_MATH, c, kappa, s * alpha, s * gamma, Fz))
         return Fx, s * Fy, s * Mz
+
+    def longitudinal_force(self, kappa, alpha, gamma, Fz) -> float:
+        """Fx [N] of :meth:`forces` alone (scalars): a third of the work, for a slope dFx/dkappa."""
+        c = self.coefficients
+        if Fz <= 0.0:
+            return 0.0
+        s = self._mirror
+        return _combined_fx(_MATH, c, *_limit(_MATH, c, kappa, s * alpha, s * gamma, Fz))
 
     def forces_and_moments(self, kappa, alpha, gamma, Fz, Vx=0.0):
         """(Fx, Fy, Mz, Mx, My) for scalar inputs; My needs Vx [m/s]."""

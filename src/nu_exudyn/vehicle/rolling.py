@@ -371,15 +371,19 @@ class CarTyre:
         if self._implicit_object is not None:
             # generalized force -D (qdot - qdot_start) on (contact body x, y, ..., spin): D's rows are the
             # body force along ex, c (re dOmega - dV), and its torque -r about the axle
-            n, D = self._n_implicit, self._D
-            D[n, n] = r * dFx_dOmega
+            # (D as nested lists of floats: numpy's element access and its matrix conversion were ~5 us a
+            # tyre a step)
+            n, D, f = self._n_implicit, self._D, self._f
+            Dn = D[n]
+            Dn[n] = r * dFx_dOmega
             for i in (0, 1):
-                D[i, n] = -c * re * ex[i]
-                D[n, i] = -r * c * ex[i]
-                D[i, 0], D[i, 1] = c * ex[i] * ex[0], c * ex[i] * ex[1]
-            f = self._f
+                Di, e = D[i], ex[i]
+                Di[n] = -c * re * e
+                Dn[i] = -r * c * e
+                Di[0], Di[1] = c * e * ex[0], c * e * ex[1]
             for i in (0, 1, n):
-                f[i] = D[i, 0] * v[0] + D[i, 1] * v[1] + D[i, n] * Omega
+                Di = D[i]
+                f[i] = Di[0] * v[0] + Di[1] * v[1] + Di[n] * Omega
             mbs.SetObjectParameter(self._implicit_object, "dampingMatrix", D)
             mbs.SetObjectParameter(self._implicit_object, "forceVector", f)
         self._implicit = (dq_dOmega, dFx_dOmega, Omega, c, v, ex, re) if dq_dOmega else None
@@ -401,7 +405,7 @@ class CarTyre:
         if (k is not None and abs(kappa - k[0]) <= _SLOPE_REUSE and abs(alpha - k[1]) <= _SLOPE_REUSE
                 and abs(gamma - k[2]) <= 10.0 * _SLOPE_REUSE and abs(Fz - k[3]) <= _SLOPE_REUSE * abs(k[3])):
             return k[4]
-        slope = (self.mf.forces(kappa + _SLOPE_STEP, alpha, gamma, Fz, V)[0] - Fx) / _SLOPE_STEP
+        slope = (self.mf.longitudinal_force(kappa + _SLOPE_STEP, alpha, gamma, Fz) - Fx) / _SLOPE_STEP
         self._slope = (kappa, alpha, gamma, Fz, slope)
         return slope
 
@@ -415,8 +419,8 @@ class CarTyre:
         dOmega = self.spin_rate(mbs) - Omega
         o = self.last
         if c:
-            v1 = mbs.GetNodeOutput(self.wheel_node, _VEL)
-            dv = (float(v1[0]) - v[0], float(v1[1]) - v[1])
+            v1 = mbs.GetNodeOutput(self.wheel_node, _VEL).tolist()
+            dv = (v1[0] - v[0], v1[1] - v[1])
             dV = ex[0] * dv[0] + ex[1] * dv[1]
             f, dF_body = o["force"], c * (re * dOmega - dV)
             o["force"] = [f[0] + ex[0] * dF_body, f[1] + ex[1] * dF_body, f[2]]
@@ -489,7 +493,7 @@ class CarTyre:
         # the implicit share of Fx (advance()): a damping matrix on the contact body's x, y and spin,
         # updated every step (Exudyn's generic ODE2 object: its matrices are its Jacobian)
         n = len(mbs.GetNode(c.node)["referenceCoordinates"])
-        self._n_implicit, self._D, self._f = n, np.zeros((n + 1, n + 1)), np.zeros(n + 1)
+        self._n_implicit, self._D, self._f = n, [[0.0] * (n + 1) for _ in range(n + 1)], np.zeros(n + 1)
         zeros = np.zeros((n + 1, n + 1))
         self._implicit_object = mbs.AddObject(ObjectGenericODE2(
             nodeNumbers=[c.node, c.spin_node], massMatrix=zeros, stiffnessMatrix=zeros, dampingMatrix=zeros,

@@ -432,12 +432,17 @@ class RollingCar:
                 if want_hub and tyre is fl:
                     # the hub holds the corner's bodies below it (wheel, and the tyre body's) against the
                     # tyre's forces, their weight and their inertia
-                    F_hub = np.array(o["force"]) + np.array([0.0, 0.0, o["Fz_N"]])
+                    # (plain floats: numpy's small arrays cost more than the sums)
+                    fx, fy, fz = o["force"]
+                    fz += o["Fz_N"]
                     for node, m in tyre.masses:
-                        F_hub -= m * (np.asarray(mbs_.GetNodeOutput(node, _ACC)) + np.array([0.0, 0.0, G]))
-                    rec["hub_Fx"].append(F_hub[0])
-                    rec["hub_Fy"].append(F_hub[1])
-                    rec["hub_Fz"].append(F_hub[2])
+                        a = mbs_.GetNodeOutput(node, _ACC).tolist()
+                        fx -= m * a[0]
+                        fy -= m * a[1]
+                        fz -= m * (a[2] + G)
+                    rec["hub_Fx"].append(fx)
+                    rec["hub_Fy"].append(fy)
+                    rec["hub_Fz"].append(fz)
             rec["drive_torque"].append(self._drive_torque)
             if progress is not None:
                 progress(t)
