@@ -231,6 +231,10 @@ def test_combined_weighting_functions_hand_computed(tmp_path, tyre):
     Fx, Fy, _ = t.forces(kappa, alpha, 0.0, Fz, 20.0)
     assert Fx == pytest.approx(Gxa * tyre.fx_pure(kappa, Fz), rel=1e-12)
     assert Fy == pytest.approx(Gyk * tyre.fy_pure(alpha, Fz), rel=1e-12)
+    # Fx alone (the slope of the car's tyre step): the same weighted pure force, on either side
+    assert t.longitudinal_force(kappa, alpha, 0.0, Fz) == pytest.approx(Gxa * tyre.fx_pure(kappa, Fz), rel=1e-12)
+    right = MagicFormulaTyre(t.tir, side="right")
+    assert right.longitudinal_force(kappa, -alpha, 0.0, Fz) == pytest.approx(Gxa * tyre.fx_pure(kappa, Fz), rel=1e-12)
 
 
 def test_scale_factor_lmuy_scales_the_peak_not_the_stiffness(tmp_path, centred, p):
@@ -266,6 +270,7 @@ def test_scalar_and_array_paths_agree(tyre):
 def test_unloaded_tyre_gives_no_force(tyre):
     assert tyre.forces(0.1, 0.1, 0.0, 0.0, 20.0) == (0.0, 0.0, 0.0)
     assert tyre.forces(0.1, 0.1, 0.0, -50.0, 20.0) == (0.0, 0.0, 0.0)
+    assert tyre.longitudinal_force(0.1, 0.1, 0.0, 0.0) == 0.0
     out = tyre.evaluate([0.1, 0.1], 0.1, 0.0, [-50.0, 0.0])
     assert all(np.all(v == 0.0) for v in out.values())
 
