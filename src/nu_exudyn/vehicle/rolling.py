@@ -143,6 +143,20 @@ def contact_frame(p, R):
     return ex, ey, a, d, r, math.asin(max(-1.0, min(1.0, a[2])))
 
 
+def _read(mbs, node, kind, memo, key):
+    """``mbs.GetNodeOutput`` as a float or a list of floats, through ``memo`` (a dict, or None: read)."""
+    if memo is not None:
+        x = memo.get(key)
+        if x is not None:
+            return x
+    x = mbs.GetNodeOutput(node, kind)
+    if not isinstance(x, float):
+        x = x.tolist()
+    if memo is not None:
+        memo[key] = x
+    return x
+
+
 def _dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
@@ -249,25 +263,30 @@ class CarTyre:
         self._implicit_object = self._n_implicit = self._D = self._f = None    # carrying them: see attach()
         self._implicit = None             # what end_step() needs of the step (see advance())
         self._slope = None                # (kappa', alpha', gamma, Fz, dFx/dkappa') last taken: _mf_slope()
+        # node outputs read at the converged state of the step just taken, from end_step() to the next
+        # advance() (post-step and pre-step read the same state: each step read it twice); None otherwise
+        self._converged = None
+        self._rim_spin_key = "rim_spin"
 
     def spin_angle(self, mbs) -> float:
         """Wheel rotation angle phi about its axle [rad] (0 at the start)."""
-        return float(mbs.GetNodeOutput(self.spin_node, _COORD))
+        return float(_read(mbs, self.spin_node, _COORD, self._converged, "phi"))
 
     def spin_rate(self, mbs) -> float:
-        return float(mbs.GetNodeOutput(self.spin_node, _COORD_T))
+        return float(_read(mbs, self.spin_node, _COORD_T, self._converged, "spin"))
 
     def rim_spin_rate(self, mbs) -> float:
         """Spin rate of the rim (where drive and brake act) [rad/s]."""
-        return float(mbs.GetNodeOutput(self.rim.spin_node, _COORD_T))
+        return float(_read(mbs, self.rim.spin_node, _COORD_T, self._converged, self._rim_spin_key))
 
     def vertical(self, mbs, height=None) -> float:
         """Fz [N] of the contact law at the wheel's current loaded radius (``height``: wheel-centre
         height above the road, else read from the wheel). Within a step the camber of the step start
         converts height to loaded radius (r = height / cos(camber): 1e-6 relative change a step)."""
         if height is None or self._cos_camber is None:
-            p = mbs.GetNodeOutput(self.wheel_node, _POS)
-            R = mbs.GetNodeOutput(self.wheel_node, _ROT)
+            memo = self._converged
+            p = _read(mbs, self.wheel_node, _POS, memo, "p")
+            R = _read(mbs, self.wheel_node, _ROT, memo, "R")
             r = contact_frame(p if height is None else (p[0], p[1], height), R)[4]
         else:
             r = height / self._cos_camber
@@ -279,8 +298,12 @@ class CarTyre:
         the part of its reaction that the hub takes (the brake's), about the axle."""
         # plain floats: numpy scalars would carry through every operation below and the Magic Formula,
         # several times slower, four tyres every step
-        out, node = mbs.GetNodeOutput, self.wheel_node
-        p, v, R, w = (out(node, kind).tolist() for kind in (_POS, _VEL, _ROT, _OMEGA))
+        # the state read after the last step, if this one continues from it (h = 0: a state set from outside)
+        memo = self._converged if h > 0.0 else None
+        node = self.wheel_node
+        p, v = _read(mbs, node, _POS, memo, "p"), _read(mbs, node, _VEL, memo, "v")
+        R, w = _read(mbs, node, _ROT, memo, "R"), _read(mbs, node, _OMEGA, memo, "w")
+        self._converged = memo
         ex, ey, a, d, r, gamma = contact_frame(p, R)
         self._cos_camber = -d[2]
         V = _dot(v, ex)
@@ -391,6 +414,7 @@ class CarTyre:
             mbs.SetLoadParameter(self._loads[0], "loadVector", F)
             mbs.SetLoadParameter(self._loads[1], "loadVector", M_body)
             mbs.SetLoadParameter(self._loads[2], "load", spin)
+        self._converged = None
         self.last = {"force": F, "torque": M, "Fx_N": Fx, "Fy_N": Fy, "Fx_lag_N": Fx, "Fy_lag_N": Fy, "Fz_N": Fz, "Mz_Nm": Mz, "r_m": r,
                      "Fy_nonuniform_N": fy_nu, "Mz_nonuniform_Nm": mz_nu,
                      "V_mps": V, "Omega_radps": Omega, "phi_rad": phi, "gamma_rad": gamma,
@@ -412,14 +436,17 @@ class CarTyre:
     def end_step(self, mbs):
         """After the step converged: the slip state, the recorded Fx and the body force with the spin rate
         and wheel-centre speed reached, so that the state is the exact exponential update for the input
-        linear over the step (and the forces those the bodies saw)."""
+        linear over the step (and the forces those the bodies saw). From here to the next :meth:`advance`
+        the state is this converged one: what is read of it is kept for that step (:meth:`state_changed`
+        when it is changed from outside instead)."""
+        self._converged = {}
         if self._implicit is None:
             return
         dq, dF, Omega, c, v, ex, re = self._implicit
         dOmega = self.spin_rate(mbs) - Omega
         o = self.last
         if c:
-            v1 = mbs.GetNodeOutput(self.wheel_node, _VEL).tolist()
+            v1 = _read(mbs, self.wheel_node, _VEL, self._converged, "v")
             dv = (v1[0] - v[0], v1[1] - v[1])
             dV = ex[0] * dv[0] + ex[1] * dv[1]
             f, dF_body = o["force"], c * (re * dOmega - dV)
@@ -431,6 +458,10 @@ class CarTyre:
             o[k] += dF * (dOmega - dV / re)
         o["kappa_lag"] = self.state[0] / self._sigma if self.longitudinal == "contact_law" else self.state[0]
         self._implicit = None
+
+    def state_changed(self):
+        """The system state is set from outside (after a run): forget what :meth:`end_step` kept."""
+        self._converged = None
 
     def standstill_friction(self, mbs, velocity):
         """World (Fx, Fy) [N] on the contact body's centre at low speed (:data:`STANDSTILL_SPEED_MPS`):
@@ -469,6 +500,8 @@ class CarTyre:
                                 spin_inertia_kgm2=spin_inertia_kgm2 - self.body.spin_inertia_kgm2,
                                 masses=((wheel_node, wheel_mass_kg - self.body.mass_kg),))
         self.contact = c = self.body.attach(self.rim)
+        if int(c.spin_node) == int(rim_spin):
+            self._rim_spin_key = "spin"        # one spin coordinate (the contact acts on the rim)
         self.wheel_node, self.spin_node, self.Iyy = c.node, c.spin_node, float(c.spin_inertia_kgm2)
         self.masses = self.rim.masses + (c.masses if c is not self.rim else ())
         m_road = mbs.AddMarker(MarkerBodyPosition(bodyNumber=builder.ground, localPosition=list(map(float, road_point))))
@@ -508,7 +541,7 @@ class CarTyre:
 
     def set_initial_state(self, mbs, wheel_coordinates, Fz_N, speed_mps, Omega):
         """Spin coordinates at Omega, a separate contact body where the body puts it."""
-        self._stick_step = self._implicit = None
+        self._stick_step = self._implicit = self._converged = None
         for node in {self.rim.spin_node, self.spin_node}:
             mbs.SetNodeParameter(node, "initialCoordinates", [0.0])
             mbs.SetNodeParameter(node, "initialVelocities", [float(Omega)])
