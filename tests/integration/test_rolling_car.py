@@ -10,6 +10,7 @@ from nu_exudyn.models.catalogue import named_nonuniformity
 from nu_exudyn.params.tyre import load_tyre
 from nu_exudyn.rigs.full_vehicle import _preload, straight_run
 from nu_exudyn.vehicle.assembly import G
+from nu_exudyn.vehicle.rolling import contact_frame
 from nu_exudyn.vehicle.rolling_car import RollingCar
 
 TYRE = "radial_vehicle"
@@ -50,6 +51,28 @@ def test_a_continued_run_is_the_uninterrupted_run():
         # within 0.2 %: the start's accelerations are recomputed (generalized-alpha's algorithmic ones
         # are not part of the state), which the hub force (m a of the wheel) sees
         assert float(abs(got - ref).max()) < 2e-3 * scale, k
+
+
+def test_what_a_step_keeps_of_its_converged_state_does_not_outlive_the_run():
+    """The tyres keep the node outputs read after a step for the next one (the same state); after the
+    run the state is the caller's: set from outside, the tyres read it (Exudyn's own outputs)."""
+    import exudyn as exu
+    nonuni = named_nonuniformity("runout", load_tyre(TYRE), None)
+    car = RollingCar(tyre=TYRE, nonuniformity=nonuni, preload=_preload("unloaded"))
+    car.run(80.0, 0.02)
+    earlier = car.get_state()
+    car.run(80.0, 0.02, initial_state=earlier)
+    sysd = car.mbs.systemData
+    sysd.SetSystemState([list(map(float, v)) for v in earlier.system], configuration=exu.ConfigurationType.Current)
+    coord, rate = exu.OutputVariableType.Coordinates, exu.OutputVariableType.Coordinates_t
+    for t in car.tyres.values():
+        assert t.spin_rate(car.mbs) == float(car.mbs.GetNodeOutput(t.spin_node, rate))
+        assert t.rim_spin_rate(car.mbs) == float(car.mbs.GetNodeOutput(t.rim.spin_node, rate))
+        assert t.spin_angle(car.mbs) == float(car.mbs.GetNodeOutput(t.spin_node, coord))
+    fl, out = car.tyres["fl"], car.mbs.GetNodeOutput
+    r = contact_frame(out(fl.wheel_node, exu.OutputVariableType.Position).tolist(),
+                      out(fl.wheel_node, exu.OutputVariableType.RotationMatrix).tolist())[4]
+    assert fl.vertical(car.mbs) == fl.law.radial_force(float(out(fl.spin_node, coord)), r)
 
 
 def test_a_record_of_some_channels_is_those_of_the_whole_record():
