@@ -18,7 +18,7 @@ With ``--baseline-src DIR`` (another checkout's ``src``, e.g. the main branch's)
 per-step CPU of this source tree against that one on the same points, in one run: each point runs in a
 fresh process per tree (the two trees alternating ``--rounds`` times, best of each), warm (the rolling
 start computed first), over ``--revs`` wheel revolutions from the same start, and its recorded channels are
-compared between the trees (max relative difference, hub amplitudes); ``--manoeuvre`` adds a straight ABS stop
+compared between the trees (max relative difference, hub amplitudes; each tree with its own result cache); ``--manoeuvre`` adds a straight ABS stop
 (``manoeuvre_tests.point_braking``, 50 km/h, braking from 1 s to the end, 3 s: the stop and the car at rest), its CPU inside ``RollingCar.run`` and its metrics.
 
 Usage:
@@ -131,7 +131,10 @@ def against_baseline(a):
             for r in range(a.rounds):
                 for tree, src in (("base", a.baseline_src), ("new", own)):
                     path = os.path.join(tmp, f"{tree}.pkl")
-                    env = {**os.environ, "PYTHONPATH": src}
+                    # each tree its own result cache: its starts computed by itself in the first round (an
+                    # equilibrium stored by another process, e.g. a test with other BLAS threads, can differ at
+                    # the periodicity tolerance) and kept for the next rounds
+                    env = {**os.environ, "PYTHONPATH": src, "NU_EXUDYN_CACHE": os.path.join(tmp, f"cache-{tree}")}
                     line = subprocess.run([sys.executable, __file__, "--worker", kind, v, tm, str(a.revs), path],
                                           env=env, check=True, capture_output=True, text=True).stdout.splitlines()[-1]
                     cpu = json.loads(line)["cpu_per_step_s"]

@@ -468,8 +468,9 @@ class RollingCar:
             why = "" if ok else "the solver returned failure"
         except exu.SolverError as exc:
             ok, why = False, str(exc)
-        for tyre in self.tyres.values():
-            tyre.state_changed()        # what the last post-step kept is not the next caller's state
+        finally:
+            for tyre in self.tyres.values():
+                tyre.state_changed()        # what the last post-step kept is not the next caller's state
         wall = _time.perf_counter() - wall
         if not ok:
             t_fail = float(mbs.sys["dynamicSolver"].it.currentTime) if "dynamicSolver" in mbs.sys else math.nan
