@@ -132,7 +132,7 @@ def against_baseline(a):
                 for tree, src in (("base", a.baseline_src), ("new", own)):
                     path = os.path.join(tmp, f"{tree}.pkl")
                     # each tree its own result cache: its starts computed by itself in the first round (an
-                    # equilibrium stored by another process, e.g. a test with other BLAS threads, can differ at
+                    # equilibrium stored by an earlier process (here a test run) differed from a fresh one within
                     # the periodicity tolerance) and kept for the next rounds
                     env = {**os.environ, "PYTHONPATH": src, "NU_EXUDYN_CACHE": os.path.join(tmp, f"cache-{tree}")}
                     line = subprocess.run([sys.executable, __file__, "--worker", kind, v, tm, str(a.revs), path],
