@@ -187,13 +187,14 @@ def test_points_go_out_most_expensive_first_and_come_back_in_grid_order():
 
 
 def test_chapter5_cost_puts_the_ring_car_at_walking_speed_first():
-    """The chapter-5 estimate orders the full car's points as their steps do: the ring (a smaller step)
-    above the single point at the same speed, walking speed above the wheel hop, every car point above
-    the in-plane rigs' (the estimate is the rig's step rules, so it follows them)."""
+    """The chapter-5 estimate orders the full car's points as their steps do: the ring never below the
+    single point at the same speed (equal where its modes are not excited: the same step), walking speed
+    above the wheel hop, every car point above the in-plane rigs' (the estimate is the rig's step rules,
+    so it follows them)."""
     from nu_exudyn.params.tyre import load_tyre
     tyre = load_tyre(STUDIES["ch5-runout"].tyre)
     cost = lambda *p: chapter5_kind.point_cost(tyre, p)      # noqa: E731
     ring5, sp5 = cost("full_vehicle", "rigid_ring", "runout", None, 5.0), cost("full_vehicle", "single_point", "runout", None, 5.0)
     sp80 = cost("full_vehicle", "single_point", "runout", None, 80.0)
     fa = cost("fixed_axle", "rigid_ring", "runout", None, 5.0)
-    assert ring5 > sp5 > sp80 > 0 and sp5 > fa
+    assert ring5 >= sp5 > sp80 > 0 and sp5 > fa
