@@ -53,3 +53,17 @@ def test_amplitudes_equal_a_tight_integration(tyre, model, tyre_model, name, spe
         assert ours[ch.format("pp")] == pytest.approx(pp, rel=REL), ch
         h1 = ref[ch.format("h1")]
         assert abs(ours[ch.format("h1")] - h1) <= REL * max(h1, pp), ch
+
+
+def test_the_step_cap_keeps_the_step_controller_off_its_stability_edge():
+    """The bias-ply tyre's stiffness variation at 3 km/h (study fixed-axle-stiffness, Fig. 4.10): with the
+    step capped at 8-10 ms DOPRI5's controller sat at its stability edge and the point missed the 1e-3
+    rule after every extension (Fz blocks 2 N apart); at the cap it is periodic to round-off, and its
+    Fx stays the zero that an in-phase stiffness variation gives at theta = 0 (no runout, no drc/dphi)."""
+    from nu_exudyn.models.nonuniformity import Nonuniformity
+    from nu_exudyn.rigs.fixed_axle import steady_rolling
+    tyre = load_tyre("bias_ply")
+    law = ContactLaw(tyre, Nonuniformity.stiffness_variation(30082.0, 0.0))
+    out = steady_rolling(law, tyre.Iw_nonuniformity_kgm2, 3.0 * (1 / 3.6))
+    assert out["converged"] and out["periodicity_error"] < 1e-9
+    assert out["Fx_pp_N"] < 1e-6

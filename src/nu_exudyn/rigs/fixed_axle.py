@@ -49,12 +49,14 @@ class SolverSettings:
                                           # max |dFx| 7e-5 N at 9 mrad, 4e-4 N at 18, 1e-3 N at 36, 5e-3 N
                                           # at 71, alike at 10-80 km/h); 35 mrad keeps it at 2.3e-4 of Fx_pp
                                           # where Fx cancels (40 km/h, 3.6 N), under the 1e-3 tolerance
-    max_step_s: float = 1e-2              # and never more than this: the single point's wheel-tread
-                                          # mode (30 Hz, |lambda| = 189 1/s) has |h lambda| = 1.9 there,
-                                          # inside DOPRI5's stability region (~3.3 on the imaginary
-                                          # axis); what a mode is excited to, the error control resolves
-                                          # (the former 1 ms cap: 10x the steps at 2 km/h); the ring's
-                                          # faster modes bound its own steps (~1.5 ms)
+    max_step_s: float = 4e-3              # and never more than this: DOPRI5's error control resolves what a
+                                          # mode is excited to (the former 1 ms cap: 4x the steps at
+                                          # 2 km/h), but at the edge of its stability region the step
+                                          # controller chatters: the bias-ply tyre's stiffness variation
+                                          # at 3 km/h (fixed-axle-stiffness) was not periodic to 2e-3 at
+                                          # an 8 or 10 ms cap (171 s simulated, Fz blocks 2 N apart) and
+                                          # exact (1e-12) at 6, 5 and 4 ms; 4 ms keeps a 2x margin. The
+                                          # ring's faster modes bound its own steps (~1.5 ms)
 
     def max_step(self, period_s: float, revolution_s: float) -> float:
         """The step cap of a run: ``period_s`` the period of the highest significant order,
