@@ -21,13 +21,14 @@ def test_step_from_the_physics():
     time, at most 2 ms."""
     T = 0.0453                                      # one revolution at 150 km/h
     assert car_step(0.68, 1, 15.0) == MAX_STEP_S == 2e-3             # 10 km/h: nothing binds below the cap
-    assert car_step(T, 1, 15.0) == pytest.approx(T / 25)
+    assert car_step(T, 2, 15.0) == pytest.approx(T / 2 / 16)         # order 2 at 150 km/h
     assert car_step(T, 1, 15.0, 0.1416 / 41.67) == pytest.approx(0.1416 / 41.67 / 8)
-    assert car_step(T, 21, 15.0) == pytest.approx(T / 21 / 25)        # the 'peak' bump's 21 orders
+    assert car_step(T, 21, 15.0) == pytest.approx(T / 21 / 16)        # the 'peak' bump's 21 orders
+    assert car_step(T, 21, 80.0) == pytest.approx(T / 21 / 25)        # ... exciting the ring's modes
     # the rigid ring's in-plane mode (80 Hz) where the excitation reaches half of it, else the wheel hop's
     assert car_step(0.68, 1, 80.0) == MAX_STEP_S                      # runout at 10 km/h: 1.5 Hz
     assert car_step(0.68, 30, 80.0) == pytest.approx(1 / 80.0 / 20)   # order 30 at 10 km/h: 44 Hz
-    assert car_step(0.68, 27, 80.0) == pytest.approx(0.68 / 27 / 25)  # 39.7 Hz: below half the mode
+    assert car_step(0.68, 27, 80.0) == pytest.approx(0.68 / 27 / 16)  # 39.7 Hz: below half the mode
     assert car_step(T, 1, 15.0, body_s=2e-4) == 2e-4                  # the tyre body's staggering bound
     V = 5 / 3.6                 # walking speed: the spin-slip loop (Fx's spin dependence implicit) sets no bound
     assert car_step(1.36, 1, 15.0, 0.1416 / V) == MAX_STEP_S

@@ -54,7 +54,7 @@ also 4, where the first check after the shot misses 1 % on hub Fx (1.2 %: orders
 wheel-hop band, the nonlinear car's own content that the linear twin does not predict).
 
 **The step from the physics** (:func:`car_step`): at most 2 ms, at least :data:`STEPS_PER_ORDER`
-steps in the period of the highest significant order of the profile (``steady.significant_order``: a
+(:data:`BODY_STEPS_PER_ORDER` where it excites a tyre body's own modes) steps in the period of the highest significant order of the profile (``steady.significant_order``: a
 'peak' bump has ~21 orders, 460 Hz at 150 km/h) and :data:`STEPS_PER_MODE` in the period of the highest
 mode of interest (wheel hop ~15 Hz; the rigid ring's in-plane modes when the ring is on the car and the
 excitation reaches them, :data:`MODE_REACH`), and
@@ -116,7 +116,13 @@ NEWTON_TOLERANCE = 1e-5     # the car's runs: Newton's residual reduction in a s
                             # Newton's kept Jacobian, the hub Fz/Fx amplitudes moved by < 1e-4 relative at 10, 80
                             # and 150 km/h (bench/bench_full_vehicle_step.py), far below the step's own error
 SPIN_TOL = 0.25             # the equilibrium's front-left spin rate within this of V / re0, else no rolling
-STEPS_PER_ORDER = 25        # steps in the period of the highest significant order
+STEPS_PER_ORDER = 16        # steps in the period of the highest significant order: the contact's quasi-static
+                            # response to it (measured, 'peak', order 21, single point: halving the step from 16
+                            # moved hub Fx / Fz by 0.08 / 0.09 % at 80 km/h and 0.09 / 0.07 % at 150 km/h; 16
+                            # against 25 steps: -0.07 / -0.11 %)
+BODY_STEPS_PER_ORDER = 25   # where the excitation reaches a tyre body's own modes (MODE_REACH) the body's response
+                            # to that order is dynamic: the rigid ring at 80 km/h ('peak') moved hub Fx by 1.5 %
+                            # when 16 steps were halved, against 25 steps' -1.1 %
 STEPS_PER_MODE = 20         # steps in the period of the highest mode of interest
 STAGGER_MARGIN = 2.0        # a tyre body's own staggering limit (TyreBody.stagger_limit_s, its neutral step)
                             # over this (none of the bodies has one since Fx's spin and speed dependence is
@@ -195,9 +201,13 @@ def car_step(period_s: float, order: int, mode_hz: float, lag_s: float = math.in
     lag time ``lag_s`` = sigma / V and the tyre body's own staggering bound ``body_s`` (:func:`body_step`).
     A mode above the wheel hop (a tyre body's own) is of interest only where the excitation reaches it
     (:data:`MODE_REACH`)."""
-    if mode_hz > WHEEL_HOP_HZ and order / period_s < MODE_REACH * mode_hz:
-        mode_hz = WHEEL_HOP_HZ
-    return min(MAX_STEP_S, period_s / order / STEPS_PER_ORDER, 1.0 / mode_hz / STEPS_PER_MODE,
+    per_order = STEPS_PER_ORDER
+    if mode_hz > WHEEL_HOP_HZ:
+        if order / period_s < MODE_REACH * mode_hz:
+            mode_hz = WHEEL_HOP_HZ
+        else:
+            per_order = BODY_STEPS_PER_ORDER
+    return min(MAX_STEP_S, period_s / order / per_order, 1.0 / mode_hz / STEPS_PER_MODE,
                lag_s / STEPS_PER_LAG, body_s)
 
 
