@@ -39,6 +39,7 @@ def main(argv=None):
     print(f"twin build (once per tyre set and case): {build:.2f} s")
     best = float("inf")
     for _ in range(a.repeat):
+        linear_car(tyre, "unloaded").forget_speeds()     # time the linearisation, not the kept twins
         t = time.perf_counter()
         df = car_order_response(tyre, nu, speeds)
         best = min(best, (time.perf_counter() - t) / len(speeds))

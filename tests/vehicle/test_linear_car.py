@@ -213,3 +213,18 @@ def test_caption_says_where_twin_and_car_part():
     text = " ".join(twin_parts(pd.DataFrame(rows)))
     assert "part (> 5 %) at 80 km/h" in text and "lift-off" in text and "at 80 km/h" in text.split("lift-off")[1]
     assert text.count("part (") == 1           # Fx stays within 5 %
+
+
+def test_the_twin_at_a_speed_is_linearised_once(tyre):
+    """at_speed keeps its twin per speed (the chapter-5 studies, phases and the steering wheel ask for the
+    same speeds); forget_speeds (benchmarks) makes the next call linearise again, to the same matrices."""
+    lc = linear_car(tyre, "unloaded")
+    first = lc.at_speed(60.0)
+    assert lc.at_speed(60.0) is first
+    modes = lc.named_modes(first)
+    modes["changed by a caller"] = 0.0
+    assert "changed by a caller" not in lc.named_modes(first)
+    lc.forget_speeds()
+    again = lc.at_speed(60.0)
+    assert again is not first
+    assert np.allclose(again.Kn, first.Kn, rtol=1e-12, atol=0.0) and np.allclose(again.Dn, first.Dn, rtol=1e-12, atol=0.0)

@@ -354,6 +354,11 @@ class LinearCar:
             memo[V] = self._linearised(V)
         return memo[V]
 
+    def forget_speeds(self):
+        """Drop the twins kept by :meth:`at_speed` (a benchmark that times the linearisation itself)."""
+        self.__dict__.pop("_at_speed", None)
+        self.__dict__.pop("_named_modes", None)
+
     def _linearised(self, V: float) -> TwinAtSpeed:
         car, mbs, n = self.car, self.mbs, self.n
         car._set_initial_state(V)
